@@ -47,6 +47,26 @@ def test_centred_equilibrium_and_outputs(cooperrider):
     assert Q1L == pytest.approx(111720.0 / 2, rel=1e-3) and Q1R == pytest.approx(Q1L, rel=1e-9)
 
 
+def test_wheel_forces_resolve_into_normal_and_creep_forces(cooperrider):
+    """Y and Q are the lateral and vertical components of the rail's force on the wheel: resolved
+    along the tabulated contact normal they give the normal force N (creep forces lie in the
+    contact plane), and the wheel load differs from N cos(delta) by the creep force's part."""
+    from railhopf.contact.sources import source_from_spec
+
+    core = cooperrider.build(load_parameters(cooperrider).values)
+    src = source_from_spec(cooperrider.default_contact)
+    x = np.zeros(14)
+    x[0], x[7] = 3e-3, 0.2  # leading wheelset 3 mm left, moving left at 0.2 m/s, no yaw
+    Y_L, Q_L, Y_R, Q_R = core.outputs(np.zeros(1), x[None, :], 80.0)[0][:4]
+    c = src.at(3e-3)
+    for s, Y, Q, side in ((1.0, Y_L, Q_L, "left"), (-1.0, Y_R, Q_R, "right")):
+        d, N = c[f"delta_{side}_rad"], c[f"normal_{side}_N"]
+        assert -s * np.sin(d) * Y + np.cos(d) * Q == pytest.approx(N, rel=1e-9)
+        creep = np.cos(d) * Y + s * np.sin(d) * Q  # in-plane lateral creep force
+        assert abs(creep) > 1e3  # the lateral creepage is large here: the check has teeth
+        assert Q - N * np.cos(d) == pytest.approx(s * creep * np.sin(d), rel=1e-9)
+
+
 def test_linear_critical_speed_and_up_ramp_agree(cooperrider):
     """Issue 5: the eigenvalue crossing and the loss of the stationary solution on the up-ramp agree
     within one speed step."""

@@ -21,8 +21,9 @@ namespace railhopf {
 struct WheelForces {
   double Fx = 0, Fy = 0, Mz = 0;  // creep forces [N] and spin moment [N m] in the track frame
   double Ny = 0, Nz = 0;          // lateral and vertical components of the normal force [N]
-  double Y() const { return Fy + Ny; }  // guiding (lateral) force of the rail on the wheel [N]
-  double Q() const { return Nz; }       // wheel load [N]
+  double Fz = 0;                  // vertical component of the lateral creep force (inclined contact plane) [N]
+  double Y() const { return Fy + Ny; }  // guiding force: lateral component of the rail's force on the wheel [N]
+  double Q() const { return Nz + Fz; }  // wheel load: its vertical component [N]
 };
 
 struct WheelsetForces {
@@ -79,6 +80,8 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
     // Normal force (seed 001 eq. 1): the rail pushes the wheel towards the track centre.
     wf.Ny = -s * w.normal_force * st;
     wf.Nz = w.normal_force * ct;
+    // The lateral creep force acts along the inclined contact plane, direction (cos t, s sin t).
+    wf.Fz = s * f.Fy * st;
     out.Fy += wf.Fy + wf.Ny;
     // Yaw moment: longitudinal forces at y = +-arm, lateral ones at x = -+arm psi (yawed contact).
     out.Mz += -s * arm * wf.Fx + wf.Mz - s * arm * psi * (wf.Fy + wf.Ny);
