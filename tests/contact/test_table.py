@@ -6,7 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railhopf.contact.table import COLUMNS, read_rsgeo, read_table, write_table
+from railhopf._paths import data_dir
+from railhopf.contact.geometry import displacements
+from railhopf.contact.table import (COLUMNS, build_table, read_rsgeo, read_table, rescale, table_axle_load,
+                                   write_table)
 from railhopf.errors import InputError
 
 
@@ -77,9 +80,70 @@ def test_rsgeo_mirrors_the_left_wheel(tmp_path):
     assert np.all(np.isnan(c["roll_rad"])) and t.symmetric
     assert c["c33_left"][0] == pytest.approx(1.04)  # Kalker Table E.3, a > b, b/a = 0.8, nu = 0.25
 
-    path.write_text('RSGEO\n"y"\n' + "\n".join(rows[:15]) + "\n")
-    with pytest.raises(InputError, match="symmetric about 0"):
+    path.write_text('RSGEO\n"y"\n' + "\n".join(rows[11:]) + "\n")
+    with pytest.raises(InputError, match="span both sides of 0"):
         read_rsgeo(path)
     path.write_text('RSGEO\n"y"\n0.0 1 2\n')
     with pytest.raises(InputError, match=r"s1002\.rsg:3: expected at least 10 values"):
         read_rsgeo(path)
+
+
+def test_rsgeo_rows_on_one_side_only(tmp_path):
+    """Rows added on one side (beside a contact jump) get mirror images interpolated in the left
+    wheel's smooth side: the right wheel there follows the left wheel's function at -y."""
+    y = np.concatenate([np.linspace(-0.01, 0.01, 41), [0.00555]])
+    y.sort()
+    r = 0.46 + 0.15 * y + 30 * y**2
+    rows = [f"{yi:.10e} 6.0e4 {0.03 + 4 * yi:.10e} 5e-3 4e-3 {0.75 + 0.5 * yi:.10e} {ri:.10e} 4.1 3.6 1.4"
+            for yi, ri in zip(y, r)]
+    path = tmp_path / "one_side.dat"
+    path.write_text('RSGEO\n"y" "N" "delta" "a" "b" "e" "r" "c11" "c22" "c23"\n' + "\n".join(rows) + "\n")
+    t = read_rsgeo(path)
+    c = t.columns
+    assert t.y.size == 43 and np.allclose(t.y, -t.y[::-1], atol=1e-12)  # +-5.55 mm both present
+    i = int(np.argmin(np.abs(t.y - 0.00555)))
+    # right wheel at +5.55 mm = left wheel at -5.55 mm, linear between rows 0.5 mm apart
+    assert c["r_right_m"][i] == pytest.approx(0.46 - 0.15 * 0.00555 + 30 * 0.00555**2, abs=30 * 0.0005**2 / 4)
+    assert c["r_left_m"][i] == pytest.approx(0.46 + 0.15 * 0.00555 + 30 * 0.00555**2, rel=1e-9)
+    assert c["contact_right_m"][i] == pytest.approx(-(0.75 - 0.5 * 0.00555), rel=1e-9)
+
+
+def test_rescaled_load_matches_a_table_built_for_it(standard_pair):
+    """Hertz: N x k and semi-axes x k^(1/3), against the table solved again at the other load."""
+    y = displacements(0.008, 1e-3)
+    light = build_table(standard_pair, y, axle_load=111720.0)
+    heavy = build_table(standard_pair, y, axle_load=133300.0)
+    assert table_axle_load(light) == pytest.approx(111720.0, rel=1e-12)
+    scaled = rescale(light, axle_load_N=133300.0)
+    for side in ("left", "right"):
+        for name in (f"normal_{side}_N", f"a_{side}_m", f"b_{side}_m", f"c11_{side}", f"c33_{side}"):
+            np.testing.assert_allclose(scaled.columns[name], heavy.columns[name], rtol=1e-9)
+    assert "rescaled" in scaled.meta and "rescaled" not in light.meta
+    shifted = rescale(light, centred_radius_m=0.4575)
+    centre = int(np.argmin(np.abs(y)))
+    assert 0.5 * (shifted.columns["r_left_m"][centre] + shifted.columns["r_right_m"][centre]) == pytest.approx(0.4575)
+    np.testing.assert_allclose(shifted.columns["r_left_m"] - shifted.columns["r_right_m"], light.radius_difference,
+                               atol=1e-15)
+    with pytest.raises(InputError, match="axle load must be positive, got -1"):
+        rescale(light, axle_load_N=-1.0)
+
+
+def test_shipped_dytsi_rsgeo_table():
+    """The RSGEO table of DYTSI (S1002 / UIC60 1:40, r0 = 0.425 m): values at y = 0 as printed in
+    the public file (github.com/daniele-bigoni/dytsi, input/RSGEO/1o40/RSGEO.dat), the right wheel
+    mirrored, the contact jumps of the flange root kept."""
+    t = read_rsgeo(data_dir() / "contact" / "S1002_UIC60_1in40_rsgeo_dytsi_r0425.dat")
+    c = t.columns
+    centre = int(np.argmin(np.abs(t.y)))
+    assert t.y[0] == -0.017 and t.y[-1] == 0.017
+    assert c["r_left_m"][centre] == pytest.approx(0.4248829) and c["r_right_m"][centre] == pytest.approx(0.4248829)
+    assert c["delta_left_rad"][centre] == pytest.approx(0.014223235)
+    assert c["contact_left_m"][centre] == pytest.approx(0.7563006418)
+    assert c["contact_right_m"][centre] == pytest.approx(-0.7563006418)
+    assert table_axle_load(t) == pytest.approx(2 * 66661.236634 * np.cos(0.014223235))
+    # local conicity at the centre: (r(0.35 mm) - r(-0.35 mm)) / 0.7 mm from the printed rows, 0.029
+    i, j = (int(np.argmin(np.abs(t.y - v))) for v in (-3.5e-4, 3.5e-4))
+    assert (c["r_left_m"][j] - c["r_left_m"][i]) / 7e-4 == pytest.approx(0.0292, abs=5e-4)
+    # jumps at 7.36-7.37 and 7.80-7.81 mm, and the fast sweep up the flange from 8.75 to 8.85 mm
+    jumps = np.abs(np.diff(c["contact_left_m"])) > 1e-3
+    assert sorted(round(float(v) * 1e3, 2) for v in t.y[:-1][jumps]) == [7.36, 7.8, 8.75]

@@ -107,11 +107,19 @@ def linear_cone_source(r0: float, conicity: float, mechanics: _contact.ContactMe
 DEFAULT_MECHANICS_TABLE = "S1002_60E1_1in40_g1435_fb1360_r046"
 
 
+def _shipped_table(name: str) -> Path:
+    """Path of a table shipped in ``data/contact``: a railhopf table by name (``.csv`` optional) or
+    an RSGEO table by file name."""
+    folder = data_dir() / "contact"
+    return folder / name if Path(name).suffix else folder / f"{name}.csv"
+
+
 @functools.lru_cache(maxsize=32)
 def source_from_spec(spec: str):
     """The contact source named by ``spec`` (cached per process), for models with ``uses_contact``.
 
-    ``spec`` is one of: a table shipped in ``data/contact`` (file name, ``.csv`` optional); a path
+    ``spec`` is one of: a table shipped in ``data/contact`` (file name, ``.csv`` optional, e.g. the
+    RSGEO table ``S1002_UIC60_1in40_rsgeo_dytsi_r0425.dat``); a path
     to a railhopf table (``.csv``) or an RSGEO table (any other suffix); ``fit:S1002CN`` or
     ``fit:LMA`` (seed 000's polynomial fits); ``cone:CONICITY`` (linear cone at r0 = 0.46 m).
     Fits and cones take their constant contact mechanics (semi-axes, Kalker coefficients, axle
@@ -136,9 +144,10 @@ def source_from_spec(spec: str):
         return linear_cone_source(0.46, conicity, mech, delta0=delta0, half_distance=half)
     path = Path(spec)
     if not path.exists():
-        shipped = data_dir() / "contact" / (spec if spec.endswith(".csv") else f"{spec}.csv")
+        shipped = _shipped_table(spec)
         if not shipped.is_file():
-            names = ", ".join(sorted(p.stem for p in (data_dir() / "contact").glob("S*.csv")))
+            names = ", ".join(sorted(p.name if p.suffix != ".csv" else p.stem
+                                     for p in (data_dir() / "contact").glob("S*.*")))
             raise InputError(f"unknown contact source '{spec}': not a file; shipped tables: {names}; "
                              "or fit:S1002CN, fit:LMA, cone:CONICITY")
         path = shipped
@@ -157,7 +166,7 @@ def contact_jumps(spec: str, jump: float = 1e-3) -> tuple[float, ...]:
         return ()
     path = Path(spec)
     if not path.exists():
-        path = data_dir() / "contact" / (spec if spec.endswith(".csv") else f"{spec}.csv")
+        path = _shipped_table(spec)
     table = read_table(path) if path.suffix == ".csv" else read_rsgeo(path)
     y = table.y
     found = set()

@@ -30,8 +30,8 @@ from railhopf.contact.hertz import (KALKER_RATIO_RANGE, creep_coefficients, hert
 from railhopf.errors import InputError
 from railhopf.io import atomic_write
 
-__all__ = ["ContactTable", "build_table", "write_table", "read_table", "read_rsgeo", "flange_clearance",
-           "SIDE_COLUMNS", "COLUMNS", "FLANGE_ANGLE", "DEFAULT_SHEAR_MODULUS", "DEFAULT_POISSON_RATIO"]
+__all__ = ["ContactTable", "build_table", "write_table", "read_table", "read_rsgeo", "rescale", "table_axle_load",
+           "flange_clearance", "SIDE_COLUMNS", "COLUMNS", "FLANGE_ANGLE", "DEFAULT_SHEAR_MODULUS", "DEFAULT_POISSON_RATIO"]
 
 FORMAT_LINE = "# railhopf contact table v1"
 #: Contact angle [rad] above which a contact counts as flange contact (for the flange clearance).
@@ -279,9 +279,12 @@ def read_rsgeo(path: str | Path, *, shear_modulus: float = DEFAULT_SHEAR_MODULUS
     lateral displacement [m], normal force [N], contact angle [rad], semi-axes a and b [m], lateral
     contact-point position plus half the contact distance [m], rolling radius [m], Kalker c11, c22,
     c23, then further columns that are ignored. The right wheel is the mirror image
-    (``q_right(y) = q_left(-y)``, contact position negated), so the displacements must be symmetric
-    about zero. RSGEO gives no roll angle (``roll_rad`` is NaN; models must not use it) and no C33,
-    which is taken from Kalker's table at ``poisson_ratio`` (0.25, where C33 is tabulated).
+    (``q_right(y) = q_left(-y)``, contact position negated). The table is given on the union of the
+    file's displacements and their mirror images within the range covered on both sides; where a
+    mirror image is not a row of the file (rows added on one side only, e.g. at a contact jump),
+    the left wheel's value there is interpolated linearly between its neighbouring rows. RSGEO gives
+    no roll angle (``roll_rad`` is NaN; models must not use it) and no C33, which is taken from
+    Kalker's table at ``poisson_ratio`` (0.25, where C33 is tabulated).
     """
     path = Path(path)
     try:
@@ -304,19 +307,70 @@ def read_rsgeo(path: str | Path, *, shear_modulus: float = DEFAULT_SHEAR_MODULUS
     data = np.array(rows, dtype=float).reshape(-1, len(_RSGEO_FIELDS))
     y = data[:, 0]
     _check_rows(path, y, data, 3)
-    if not np.allclose(y, -y[::-1], rtol=0.0, atol=1e-9):
-        raise InputError(f"{path}: RSGEO displacements must be symmetric about 0 to mirror the right wheel")
+    y_max = min(-y[0], y[-1])
+    if y_max <= 0.0:
+        raise InputError(f"{path}: RSGEO displacements must span both sides of 0 to mirror the right wheel")
+    tol = 1e-9  # m: displacements closer than this are the same row
+    grid = np.sort(np.concatenate([y, -y]))
+    grid = grid[np.concatenate([[True], np.diff(grid) > tol])]
+    grid = grid[np.abs(grid) <= y_max + tol]
     left = dict(zip(_RSGEO_FIELDS[1:], data[:, 1:].T))
-    c33 = kalker_coefficients(left["a"], left["b"], poisson_ratio)[3]
-    cols = {"y_m": y, "roll_rad": np.full_like(y, np.nan), "height_m": np.full_like(y, np.nan)}
-    for side, flip in (("left", lambda v: v), ("right", lambda v: v[::-1])):
-        sign = 1.0 if side == "left" else -1.0
-        cols.update({f"r_{side}_m": flip(left["r"]), f"delta_{side}_rad": flip(left["delta"]),
-                     f"contact_{side}_m": sign * flip(left["contact"]), f"normal_{side}_N": flip(left["normal"]),
-                     f"a_{side}_m": flip(left["a"]), f"b_{side}_m": flip(left["b"]),
-                     f"c11_{side}": flip(left["c11"]), f"c22_{side}": flip(left["c22"]),
-                     f"c23_{side}": flip(left["c23"]), f"c33_{side}": flip(c33)})
+    left["c33"] = kalker_coefficients(left["a"], left["b"], poisson_ratio)[3]
+    cols = {"y_m": grid, "roll_rad": np.full_like(grid, np.nan), "height_m": np.full_like(grid, np.nan)}
+    for side, at, sign in (("left", grid, 1.0), ("right", -grid, -1.0)):
+        q = {name: np.interp(at, y, values) for name, values in left.items()}
+        cols.update({f"r_{side}_m": q["r"], f"delta_{side}_rad": q["delta"], f"contact_{side}_m": sign * q["contact"],
+                     f"normal_{side}_N": q["normal"], f"a_{side}_m": q["a"], f"b_{side}_m": q["b"],
+                     f"c11_{side}": q["c11"], f"c22_{side}": q["c22"], f"c23_{side}": q["c23"],
+                     f"c33_{side}": q["c33"]})
     meta = {"source": f"RSGEO table {path}", "title": lines[0].strip(), "symmetric": "true",
             "shear_modulus_Pa": f"{shear_modulus:.6g}", "poisson_ratio": f"{poisson_ratio:.6g}",
             "roll": "not in RSGEO tables (NaN)", "kalker": f"C33 from Kalker Table E.3 at nu = {poisson_ratio}"}
     return ContactTable(cols, meta)
+
+
+def table_axle_load(table: ContactTable) -> float:
+    """Static axle load [N] a table's normal forces carry: sum of N cos(delta) of both wheels at y = 0."""
+    c = table.columns
+    i = int(np.argmin(np.abs(table.y)))
+    return float(sum(c[f"normal_{side}_N"][i] * np.cos(c[f"delta_{side}_rad"][i]) for side in ("left", "right")))
+
+
+def rescale(table: ContactTable, *, axle_load_N: float | None = None, centred_radius_m: float | None = None
+            ) -> ContactTable:
+    """The same wheel-rail pair under another axle load or with another wheel radius.
+
+    ``axle_load_N``: the normal forces are scaled by k = W / W_table (:func:`table_axle_load`) and the
+    contact semi-axes by k^(1/3) (Hertz, at unchanged curvatures); Kalker's coefficients depend on
+    the axis ratio only and are kept. ``centred_radius_m``: both wheels' rolling radii are shifted
+    so that their mean at y = 0 is this value (the contact geometry across the track does not
+    depend on the wheel radius; its effect on the semi-axes through the rolling-direction
+    curvature 1/r is neglected). Returns a new table with the changes noted in its header.
+    """
+    c = {name: values.copy() for name, values in table.columns.items()}
+    meta = dict(table.meta)
+    notes = []
+    if axle_load_N is not None:
+        if not axle_load_N > 0.0:
+            raise InputError(f"axle load must be positive, got {axle_load_N} N")
+        w_table = table_axle_load(table)
+        k = axle_load_N / w_table
+        for side in ("left", "right"):
+            c[f"normal_{side}_N"] *= k
+            c[f"a_{side}_m"] *= k ** (1 / 3)
+            c[f"b_{side}_m"] *= k ** (1 / 3)
+        meta["axle_load_N"] = f"{axle_load_N:.6g}"
+        notes.append(f"normal forces x {k:.6g} and semi-axes x {k ** (1 / 3):.6g} from the table's axle load "
+                     f"{w_table:.6g} N (Hertz)")
+    if centred_radius_m is not None:
+        if not centred_radius_m > 0.0:
+            raise InputError(f"centred rolling radius must be positive, got {centred_radius_m} m")
+        i = int(np.argmin(np.abs(table.y)))
+        shift = centred_radius_m - 0.5 * (c["r_left_m"][i] + c["r_right_m"][i])
+        c["r_left_m"] += shift
+        c["r_right_m"] += shift
+        notes.append(f"rolling radii shifted by {shift * 1e3:+.4f} mm to a centred radius of {centred_radius_m:.6g} m")
+    if notes:
+        meta["rescaled"] = "; ".join(notes)
+    return ContactTable(c, meta)
+
