@@ -3,6 +3,8 @@ the up-ramp, and the subcritical Hopf bifurcation of the seed."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -99,6 +101,29 @@ def test_flange_contact_cycle_is_symmetric_in_the_resultant_diagram(cooperrider)
         assert np.max(maxima) == pytest.approx(-np.min(minima), rel=1e-4)
         assert np.ptp(maxima) < 1e-4 * np.max(maxima)
         assert b.symmetric[i] == 1
+
+
+def test_rsgeo_table_gives_an_asymmetric_window_between_symmetric_cycles(cooperrider):
+    """Seed 001 sec. 4: going down, the symmetric flange-contact cycle breaks symmetry and returns
+    to symmetric period 1 further down. With the public RSGEO table of S1002/UIC60 1:40 (DYTSI,
+    carried to the seed's axle load and r0) the window lies at 110-125 m/s (docs/models/cooperrider.md).
+    Checked on the Poincare points themselves: maxima and reflected minima coincide outside the
+    window and differ by about 1 % inside it."""
+    pset = replace(load_parameters(cooperrider), contact="S1002_UIC60_1in40_rsgeo_dytsi_W111720_r04575")
+    r = ramp(cooperrider, pset, 103.0, 127.0, 4.0, direction="down", t_settle=10.0, t_record=5.0, workers=1,
+             init={"yw1": 0.006})
+    b = r.down
+    offsets = {}
+    for i, v in enumerate(b.speeds):
+        sel = b.poincare_index == i
+        maxima = b.poincare_value[sel & (b.poincare_extremum > 0)]
+        minima = b.poincare_value[sel & (b.poincare_extremum < 0)]
+        assert b.state[i] == "periodic" and b.amplitude_m[i] > 7e-3
+        offsets[float(v)] = abs(np.max(maxima) + np.min(minima)) / b.amplitude_m[i]
+    for v in (127.0, 107.0, 103.0):  # symmetric above and below
+        assert offsets[v] < 1e-5 and b.symmetric[list(b.speeds).index(v)] == 1
+    for v in (123.0, 119.0, 115.0, 111.0):  # asymmetric inside: e.g. +8.10 / -8.00 mm at 119 m/s
+        assert offsets[v] > 5e-3 and b.symmetric[list(b.speeds).index(v)] == 0
 
 
 def test_critical_warns_about_a_contact_jump_near_the_centre():

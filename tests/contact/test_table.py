@@ -46,8 +46,10 @@ def test_bad_tables(tmp_path, standard_table):
     lines = path.read_text().splitlines()
     first = next(i for i, line in enumerate(lines) if line.startswith("y_m"))
     cases = {
-        "nonfinite": (lines[: first + 3] + [lines[first + 3].replace(lines[first + 3].split(",")[1], "nan", 1)]
+        "nonfinite": (lines[: first + 3] + [lines[first + 3].replace(lines[first + 3].split(",")[3], "nan", 1)]
                       + lines[first + 4:], r":%d: non-finite" % (first + 4)),
+        "roll": (lines[: first + 3] + [lines[first + 3].replace(lines[first + 3].split(",")[1], "nan", 1)]
+                 + lines[first + 4:], r":%d: roll_rad must be given in every row or in none" % (first + 4)),
         "malformed": (lines[: first + 2] + ["1,2,x"] + lines[first + 3:], r":%d: malformed" % (first + 3)),
         "order": (lines[: first + 1] + [lines[first + 2], lines[first + 1]] + lines[first + 3:],
                   r":%d: lateral displacements must increase" % (first + 3)),

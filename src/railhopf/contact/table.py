@@ -12,6 +12,7 @@ are the lateral positions of the contact points from the wheelset centre (left p
 negative); contact angles are positive when the normal leans towards the track centre, so on a
 symmetric track ``delta_right(y) = delta_left(-y)``. ``symmetric: true`` in the header says the
 right-wheel columns are the mirror of the left ones, which lets the kernel use the left columns only.
+``roll_rad`` and ``height_m`` may be nan in every row (tables converted from RSGEO, which gives neither).
 
 RSGEO tables (W. Kik's program, used by seed 001) are read by :func:`read_rsgeo`.
 """
@@ -42,6 +43,9 @@ DEFAULT_POISSON_RATIO = 0.28
 #: Per-wheel columns; each appears as ``<name>_left<unit>`` and ``<name>_right<unit>``.
 SIDE_COLUMNS = (("r", "_m"), ("delta", "_rad"), ("contact", "_m"), ("normal", "_N"), ("a", "_m"), ("b", "_m"),
                 ("c11", ""), ("c22", ""), ("c23", ""), ("c33", ""))
+#: Columns a table may leave out by giving nan in every row (RSGEO tables have neither); models then
+#: take the wheelset roll as 0.
+OPTIONAL_COLUMNS = ("roll_rad", "height_m")
 COLUMNS = ("y_m", "roll_rad", "height_m") + tuple(
     f"{name}_{side}{unit}" for name, unit in SIDE_COLUMNS for side in ("left", "right"))
 
@@ -260,7 +264,13 @@ def read_table(path: str | Path) -> ContactTable:
             raise InputError(f"{path}:{lineno}: expected {len(names)} values, got {len(values)}")
         rows.append(values)
     data = np.array(rows, dtype=float).reshape(-1, len(names))
-    _check_rows(path, data[:, names.index("y_m")], data, i + 2)
+    optional = [names.index(n) for n in OPTIONAL_COLUMNS]
+    _check_rows(path, data[:, names.index("y_m")], np.delete(data, optional, axis=1), i + 2)
+    for k in optional:
+        missing_rows = np.isnan(data[:, k])
+        if missing_rows.any() and not missing_rows.all():
+            raise InputError(f"{path}:{i + 2 + int(np.argmax(missing_rows != missing_rows[0]))}: {names[k]} "
+                             "must be given in every row or in none (nan)")
     columns = {n: data[:, names.index(n)].copy() for n in COLUMNS}
     if "shear_modulus_Pa" not in meta:
         raise InputError(f"{path}: header lacks shear_modulus_Pa")
