@@ -282,3 +282,26 @@ def test_chaotic_motion_and_its_largest_lyapunov_exponent():
     assert list(r.up.state) == ["neither"] * 2 and r.up.regime == ["chaotic"] * 2
     np.testing.assert_allclose(r.up.lyapunov_1_s, 0.0550, rtol=0.1)  # measured 0.0584, 0.0571
     assert r.jumps == []
+
+
+def test_nonlinear_critical_speed_skips_a_decaying_last_speed():
+    """A down ramp whose last non-stationary speed only holds a decaying transient (growth < 0, as
+    beside a fold of the DYTSI-table cooperrider at 85.3 m/s): the nonlinear critical speed is the
+    speed before it, where the cycle is sustained."""
+    from railhopf.analysis.ramp import Ramp, RampBranch, _landmarks
+
+    n = 4
+    down = RampBranch(direction="down", speeds=np.array([85.5, 85.4, 85.3, 85.2]),
+                      amplitude_m=np.array([7.66e-3, 7.64e-3, 4.9e-7, 0.0]),
+                      state=np.array(["periodic", "periodic", "neither", "stationary"]),
+                      period=np.array([1, 1, 0, 0]), symmetric=np.array([1, 1, 0, 0]),
+                      growth_rate_1_s=np.array([0.0, 0.0, -2.76, np.nan]), lyapunov_1_s=np.full(n, np.nan),
+                      nfev=np.zeros(n, dtype=int), messages=[""] * n, poincare_index=np.zeros(0, dtype=int),
+                      poincare_t_s=np.zeros(0), poincare_value=np.zeros(0), poincare_extremum=np.zeros(0, dtype=int),
+                      t_record_s=5.0)
+    r = Ramp(model="m", parameter_set="p", coordinate="yt", velocity="dyt", settings={}, up=None, down=down)
+    _landmarks(r)
+    assert r.nonlinear_critical_speed_m_s == 85.4
+    down.amplitude_m[2] = 7.0e-3  # decaying onto a smaller cycle, as in a supercritical ramp: it survives
+    _landmarks(r)
+    assert r.nonlinear_critical_speed_m_s == 85.3

@@ -41,6 +41,8 @@ MOTIONS = ("stationary", "periodic", "neither", "failed")
 JUMP_FACTOR = 3.0  # a jump is this many times larger than the amplitude changes beside it
 ATTRACTOR_TOL = 0.05  # relative amplitude difference taken as a different attractor (hysteresis)
 CHAOS_GROWTH = 5.0  # chaotic if the largest Lyapunov exponent times t_record exceeds this (e^5 ~ 150)
+DECAYED_FRACTION = 1e-2  # down ramp: a decaying speed whose amplitude fell below this fraction of the
+# previous speed's has lost the cycle (its last speed before the stationary one is not the fold)
 
 
 @dataclass
@@ -157,7 +159,9 @@ class Ramp:
         is lost: the first speed after a stationary one that is periodic, or neither without a
         decaying envelope; NaN if not seen
     nonlinear_critical_speed_m_s : float  [m/s], lowest speed of the down-ramp at which the
-        oscillation it started with survives (the speed before the first stationary one); NaN if not seen
+        oscillation it started with survives (before the first stationary speed, not counting speeds
+        where it was still decaying and had fallen below DECAYED_FRACTION of the amplitude at the speed
+        before); NaN if not seen
     jumps : list of Jump
     hysteresis_m_s : list of (low, high)  [m/s], runs of speeds at which the up and down ramps
         both settled (stationary or periodic) on different attractors
@@ -293,12 +297,18 @@ def _landmarks(r: Ramp) -> None:
                 r.hopf_speed_up_m_s = float(r.up.speeds[k])
                 break
     if r.down is not None:
-        s = r.down.state
+        s, g, a = r.down.state, r.down.growth_rate_1_s, r.down.amplitude_m
         if s.size and s[0] not in ("stationary", "failed"):
             for k in range(1, s.size):
                 if s[k] == "stationary":
-                    if s[k - 1] != "failed":
-                        r.nonlinear_critical_speed_m_s = float(r.down.speeds[k - 1])
+                    # the last speed with a sustained oscillation: skip speeds where it was still
+                    # decaying and had fallen below DECAYED_FRACTION of the amplitude before
+                    last = k - 1
+                    while (last > 0 and s[last] == "neither" and g[last] < 0
+                           and a[last] < DECAYED_FRACTION * a[last - 1]):
+                        last -= 1
+                    if s[last] != "failed":
+                        r.nonlinear_critical_speed_m_s = float(r.down.speeds[last])
                     break
     r.jumps = [j for b in r.branches for j in _jumps(b)]
     r.hysteresis_m_s = _hysteresis(r.up, r.down) if r.up is not None and r.down is not None else []
