@@ -32,7 +32,8 @@ from railhopf.errors import InputError
 from railhopf.io import atomic_write
 
 __all__ = ["ContactTable", "build_table", "write_table", "read_table", "read_rsgeo", "rescale", "table_axle_load",
-           "flange_clearance", "SIDE_COLUMNS", "COLUMNS", "FLANGE_ANGLE", "DEFAULT_SHEAR_MODULUS", "DEFAULT_POISSON_RATIO"]
+           "flange_clearance", "SIDE_COLUMNS", "COLUMNS", "OPTIONAL_COLUMNS", "FLANGE_ANGLE",
+           "DEFAULT_SHEAR_MODULUS", "DEFAULT_POISSON_RATIO"]
 
 FORMAT_LINE = "# railhopf contact table v1"
 #: Contact angle [rad] above which a contact counts as flange contact (for the flange clearance).
@@ -383,4 +384,3 @@ def rescale(table: ContactTable, *, axle_load_N: float | None = None, centred_ra
     if notes:
         meta["rescaled"] = "; ".join(notes)
     return ContactTable(c, meta)
-
