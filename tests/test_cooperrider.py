@@ -138,3 +138,31 @@ def test_critical_warns_about_a_contact_jump_near_the_centre():
     assert contact_jumps("fit:S1002CN") == ()
     result = CliRunner().invoke(main, ["critical", "--model", "cooperrider", "--vmin", "60", "--vmax", "150"])
     assert result.exit_code == 0 and "warning: the contact point jumps at y = 0.23 mm" in result.output
+
+
+def test_leaving_the_table_is_marked_and_keeps_the_finished_speeds(tmp_path):
+    """Issue 5, bad input: on a table cut at +-6 mm the flange-contact cycle (6.3 mm at the leading
+    wheelset) leaves it; the stepped and the continuous ramp mark the failure, keep every finished
+    speed on disk and exit with status 3."""
+    from click.testing import CliRunner
+
+    from railhopf.cli import main
+    from railhopf.contact.table import ContactTable, read_table, write_table
+
+    table = read_table(TABLE)
+    keep = np.abs(table.y) <= 0.006 + 1e-12
+    narrow = tmp_path / "narrow.csv"
+    write_table(ContactTable({k: v[keep] for k, v in table.columns.items()}, dict(table.meta)), narrow)
+    init = ["--init", "yw1=0.004", "--init", "yw2=0.004", "--init", "yt=0.003"]
+    res = CliRunner().invoke(main, ["ramp", "--model", "cooperrider", "--contact", str(narrow), "--vmin", "90",
+                                    "--vmax", "104", "--step", "2", "--direction", "up", "--t-settle", "8",
+                                    "--t-record", "4", "--out", str(tmp_path / "stepped"), *init])
+    assert res.exit_code == 3, res.output
+    assert "is outside the contact source's range [-6, 6] mm" in res.output
+    rows = [r.split(",") for r in (tmp_path / "stepped" / "ramp.csv").read_text().splitlines()[3:]]
+    assert [r[3] for r in rows][-1] == "failed" and len(rows) >= 2 and rows[0][3] == "periodic"
+    res = CliRunner().invoke(main, ["ramp-continuous", "--model", "cooperrider", "--contact", str(narrow),
+                                    "--vmin", "95", "--vmax", "105", "--rate", "2", "--direction", "up",
+                                    "--out", str(tmp_path / "continuous"), *init])
+    assert res.exit_code == 3 and "failed: " in res.output
+    assert (tmp_path / "continuous" / "poincare.csv").read_text().count("\n") > 10

@@ -205,7 +205,7 @@ def test_cli_json_files_and_plot(tmp_path):
 def test_cli_failure_stops_and_keeps_files(tmp_path):
     res = run("ramp", "--model", "srt6", "--vmin", "42", "--vmax", "46", "--step", "1", "--direction", "up",
               "--coordinate", "y1", "--max-amplitude", "0.006", "--out", str(tmp_path))
-    assert res.exit_code == 0, res.output
+    assert res.exit_code == 3, res.output  # finished, with a failed speed
     assert "failed: up 45 m/s: state y1 = " in res.stderr  # 44 m/s: the oscillation is still growing
     rows = (tmp_path / "ramp.csv").read_text().splitlines()[3:]
     assert [r.split(",")[3] for r in rows] == ["stationary", "stationary", "neither", "failed"]

@@ -18,9 +18,13 @@ from railhopf.errors import InputError, RailhopfError
 from railhopf.models.base import ModelPlugin
 from railhopf.models.parameters import ParameterSet, parse_assignments
 
-__all__ = ["console", "model_options", "emit_json", "resolve_model", "reports_errors", "progress_bar"]
+__all__ = ["console", "model_options", "emit_json", "resolve_model", "reports_errors", "progress_bar",
+           "FAILED_SPEEDS_EXIT"]
 
 console = Console(stderr=True)
+
+#: Exit status of a ramp that finished, every output written, with failed speeds.
+FAILED_SPEEDS_EXIT = 3
 
 
 def model_options(f: Callable) -> Callable:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import click
@@ -10,7 +11,7 @@ from rich.console import Console
 from rich.table import Table
 
 from railhopf.analysis.continuous_ramp import continuous_ramp
-from railhopf.cli._common import emit_json, model_options, reports_errors, resolve_model
+from railhopf.cli._common import FAILED_SPEEDS_EXIT, emit_json, model_options, reports_errors, resolve_model
 from railhopf.io import save_figure, write_csv, write_json
 from railhopf.models.parameters import parse_assignments
 
@@ -49,20 +50,22 @@ def continuous_ramp_command(model, params, overrides, vmin, vmax, rate, directio
         from railhopf.plotting import continuous_ramp_figure
 
         save_figure(continuous_ramp_figure(r, plugin.unit_of(r.coordinate)), plot)
-    for b in r.branches:
-        if b.message:
-            click.echo(f"failed: {b.message}", err=True)
+    failed = [b.message for b in r.branches if b.message]
+    for message in failed:
+        click.echo(f"failed: {message}", err=True)
     if as_json:
         emit_json(r.to_dict())
-        return
-    table = Table(title=f"{r.model} ({r.parameter_set}): continuous ramp of {r.coordinate} at {rate:g} m/s^2")
-    table.add_column("quantity")
-    table.add_column("value", justify="right")
-    fmt = lambda v: "-" if math.isnan(v) else f"{v:.4g} m/s"  # noqa: E731
-    for b in r.branches:
-        if b.direction == "up":
-            table.add_row(f"oscillation above {threshold:g} going up", fmt(b.onset_m_s))
-        else:
-            table.add_row(f"last oscillation above {threshold:g} going down", fmt(b.extinction_m_s))
-        table.add_row(f"Poincare points ({b.direction})", str(b.value.size))
-    Console().print(table)
+    else:
+        table = Table(title=f"{r.model} ({r.parameter_set}): continuous ramp of {r.coordinate} at {rate:g} m/s^2")
+        table.add_column("quantity")
+        table.add_column("value", justify="right")
+        fmt = lambda v: "-" if math.isnan(v) else f"{v:.4g} m/s"  # noqa: E731
+        for b in r.branches:
+            if b.direction == "up":
+                table.add_row(f"oscillation above {threshold:g} going up", fmt(b.onset_m_s))
+            else:
+                table.add_row(f"last oscillation above {threshold:g} going down", fmt(b.extinction_m_s))
+            table.add_row(f"Poincare points ({b.direction})", str(b.value.size))
+        Console().print(table)
+    if failed:
+        sys.exit(FAILED_SPEEDS_EXIT)

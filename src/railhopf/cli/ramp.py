@@ -12,7 +12,8 @@ from rich.console import Console
 from rich.table import Table
 
 from railhopf.analysis.ramp import Ramp, ramp, ramp_speeds
-from railhopf.cli._common import _plain, emit_json, model_options, progress_bar, reports_errors, resolve_model
+from railhopf.cli._common import (FAILED_SPEEDS_EXIT, _plain, emit_json, model_options, progress_bar, reports_errors,
+                                  resolve_model)
 from railhopf.io import save_figure, write_csv, write_json
 from railhopf.models.parameters import parse_assignments
 
@@ -133,3 +134,5 @@ def ramp_command(model, params, overrides, vmin, vmax, step, direction, t_settle
     if r.interrupted:
         click.echo("interrupted: the results cover the finished speeds only", err=True)
         sys.exit(130)
+    if r.failures:
+        sys.exit(FAILED_SPEEDS_EXIT)
