@@ -230,8 +230,8 @@ def test_missing_parameter(car17, tmp_path):
 
 
 def test_ramp_leaving_the_contact_source_names_speed_and_displacement(car17):
-    """A cone valid for |y| <= 0.2 mm: the oscillation leaves it; the failing speed says where, the
-    finished (stationary) speeds are kept."""
+    """A linear cone (conicity 0.15) is defined for |y| <= 10 mm: the growing oscillation above Vc
+    leaves it; the failing speed says where, the finished (stationary) speeds are kept."""
     from dataclasses import replace
 
     narrow = replace(load_parameters(car17, "manchester1"), contact="cone:0.15")
@@ -316,23 +316,37 @@ def test_every_analysis_works_on_car17(car17):
                                                       rel=1e-3)
 
 
-def test_vehicle2_hopf_types_on_the_three_treads():
-    """The linear part of the documented comparison (docs/models/car17.md): vehicle2 with the
-    S1002 / 60E1 table (subcritical) and the S1002CN fit (supercritical); no Hopf point with LMA."""
+def test_vehicle2_hopf_points_on_the_three_treads(car17):
+    """The linear part of the documented comparison (docs/models/car17.md), vehicle2 on three treads.
+    The table's Hopf point is checked by a second method: eigenvalues of a central-difference
+    Jacobian of the independent numpy right-hand side (benchmarks/numpy_models.py) change sign there.
+    With the LMA fit no eigenvalue crosses. The Hopf types are the normal form's (l1 sign); the slow
+    vehicle1 test checks that kind of result against down ramps."""
+    from numpy_models import Car17Numpy
+
     from railhopf.analysis import compare
 
-    c = compare("car17", ["vehicle2"], ["S1002_60E1_1in40_g1435_fb1360_r046", "fit:S1002CN", "fit:LMA"], vmin=1.0,
-                vmax=600.0, ramp_down=False)
-    table, fit, lma = c.rows
-    assert table.bifurcation == "subcritical" and table.critical_speed_m_s == pytest.approx(421.21, abs=0.1)
-    assert fit.bifurcation == "supercritical" and fit.critical_speed_m_s == pytest.approx(265.01, abs=0.1)
+    name = "S1002_60E1_1in40_g1435_fb1360_r046"
+    c = compare("car17", ["vehicle2"], [name, "fit:S1002CN", "fit:LMA"], vmin=1.0, vmax=600.0, ramp_down=False)
+    tab, fit, lma = c.rows
+    ref = Car17Numpy(load_parameters(car17, "vehicle2").values, table(name))
+
+    def growth(V, h=1e-7):
+        J = np.column_stack([(ref.rhs(0.0, h * e, V) - ref.rhs(0.0, -h * e, V)) / (2 * h) for e in np.eye(36)])
+        return np.linalg.eigvals(J).real.max()
+
+    assert growth(0.995 * tab.critical_speed_m_s) < 0 < growth(1.005 * tab.critical_speed_m_s)
+    assert tab.bifurcation == "subcritical" and fit.bifurcation == "supercritical"
+    assert np.isfinite(fit.critical_speed_m_s)
     assert np.isnan(lma.critical_speed_m_s) and "no eigenvalue crosses" in lma.messages[0]
 
 
 @pytest.mark.slow
 def test_vehicle1_comparison_with_down_ramps():
-    """The documented vehicle1 row (docs/models/car17.md): the S1002 table subcritical with the
-    oscillation surviving far below Vc; the S1002CN fit supercritical, Vn = Vc (about 40 s)."""
+    """The normal form's Hopf type against down ramps, a second method (about 40 s): on the S1002
+    table subcritical (l1 > 0) and the oscillation survives far below Vc; on the S1002CN fit
+    supercritical and the ramp's Vn equals Vc. The seed finds every tread subcritical, on treads
+    railhopf does not have (docs/models/car17.md); this test checks the two methods, not the seed."""
     from railhopf.analysis import compare
 
     c = compare("car17", ["vehicle1"], ["S1002_60E1_1in40_g1435_fb1360_r043", "fit:S1002CN"], vmin=1.0, vmax=600.0)

@@ -1,4 +1,4 @@
-"""The command line: golden outputs (values checked against seed 003) and bad input."""
+"""The command line: outputs against seed 003 and independent numpy references, golden sweep, and bad input."""
 
 from __future__ import annotations
 
@@ -41,19 +41,33 @@ def numbers_close(a, b, rel=1e-6):
         assert a == b
 
 
-@pytest.mark.parametrize(
-    "golden, args, published",
-    [
-        # seed 003 sec. III.A: 43.3 m/s for the SRT bogie, 32.8 m/s for the set of [10]
-        ("critical_srt6_srt.json", ["--model", "srt6"], 43.3),
-        ("critical_srt6_ahmadian1998.json", ["--model", "srt6", "--params", "ahmadian1998"], 32.8),
-    ],
-)
-def test_critical_golden(golden, args, published):
-    out = json.loads(run("critical", *args, "--json").output)
-    expected = ref(golden)
-    assert expected["critical_speed_m_s"] == pytest.approx(published, rel=0.005)  # the golden file was checked
-    numbers_close({k: out[k] for k in expected}, expected)
+@pytest.mark.parametrize("pset, published", [("srt", 43.3), ("ahmadian1998", 32.8)])
+def test_critical_json_against_the_seed_and_a_second_method(pset, published):
+    """`critical --json`: the speed against seed 003 sec. III.A (43.3 m/s for the SRT bogie, 32.8 m/s
+    for the set of [10]); frequency and mode shape against the eigenvector of the independently
+    assembled numpy state matrix at that speed (benchmarks/numpy_models.py)."""
+    from numpy_models import _POS, Srt6Numpy
+
+    from railhopf.models import get_model, load_parameters
+
+    out = json.loads(run("critical", "--model", "srt6", "--params", pset, "--json").output)
+    vc = out["critical_speed_m_s"]
+    assert vc == pytest.approx(published, rel=0.005)
+    plugin = get_model("srt6")
+    w, v = np.linalg.eig(Srt6Numpy(load_parameters(plugin, pset).values).state_matrix(vc))
+    k = int(np.argmax(w.real - 1e-9 * (w.imag < 0)))  # the critical pair, positive frequency
+    assert abs(w[k].real) < 1e-4 * abs(w[k].imag) and abs(out["eigenvalue_real"]) < 1e-4 * out["eigenvalue_imag"]
+    assert out["frequency_hz"] == pytest.approx(abs(w[k].imag) / (2 * np.pi), rel=1e-6)
+    assert out["eigenvalue_imag"] == pytest.approx(abs(w[k].imag), rel=1e-6)
+    names = plugin.coordinates
+    shape = v[_POS, k] / v[_POS[names.index("y1")], k]  # displacements of the (interleaved) state
+    if w[k].imag < 0:
+        shape = shape.conj()
+    for name, (magnitude, phase_deg) in out["mode"].items():
+        z = shape[names.index(name)]
+        assert magnitude == pytest.approx(abs(z), rel=1e-4, abs=1e-6)
+        if abs(z) > 1e-3:
+            assert (phase_deg - np.degrees(np.angle(z)) + 180) % 360 - 180 == pytest.approx(0.0, abs=0.05)
 
 
 def test_sweep_golden_falls_with_conicity(tmp_path):

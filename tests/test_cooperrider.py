@@ -8,7 +8,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from railhopf import _core
 from railhopf._paths import data_dir
 from railhopf.analysis import critical_speed, ramp
 from railhopf.analysis.normal_form import normal_form
@@ -104,11 +103,12 @@ def test_flange_contact_cycle_is_symmetric_in_the_resultant_diagram(cooperrider)
 
 
 def test_rsgeo_table_gives_an_asymmetric_window_between_symmetric_cycles(cooperrider):
-    """Seed 001 sec. 4: going down, the symmetric flange-contact cycle breaks symmetry and returns
-    to symmetric period 1 further down. With the public RSGEO table of S1002/UIC60 1:40 (DYTSI,
-    carried to the seed's axle load and r0) the window lies at 110-125 m/s (docs/models/cooperrider.md).
-    Checked on the Poincare points themselves: maxima and reflected minima coincide outside the
-    window and differ by about 1 % inside it."""
+    """Seed 001 sec. 4 (qualitative): going down, the symmetric flange-contact cycle breaks symmetry
+    and returns to symmetric period 1 further down. With the public RSGEO table of S1002/UIC60 1:40
+    (DYTSI, carried to the seed's axle load and r0) a finer railhopf ramp puts the window at
+    110-125 m/s (docs/models/cooperrider.md); the speeds below were picked from it. The check does
+    not use the ramp's classifier: on the Poincare points themselves maxima and reflected minima
+    coincide outside the window and differ by about 1 % inside it."""
     pset = replace(load_parameters(cooperrider), contact="S1002_UIC60_1in40_rsgeo_dytsi_W111720_r04575")
     r = ramp(cooperrider, pset, 103.0, 127.0, 4.0, direction="down", t_settle=10.0, t_record=5.0, workers=1,
              init={"yw1": 0.006})
@@ -133,8 +133,13 @@ def test_critical_warns_about_a_contact_jump_near_the_centre():
     from railhopf.cli import main
     from railhopf.contact.sources import contact_jumps
 
+    from railhopf.contact.table import read_table
+
     jumps = contact_jumps("S1002_60E1_1in40_g1435_fb1360_r04575")
-    assert min(abs(y) for y in jumps) == pytest.approx(0.23e-3, abs=0.02e-3)
+    t = read_table(TABLE)  # the raw column: where the left contact point moves by more than 1 mm in a row
+    i = np.flatnonzero(np.abs(np.diff(t.columns["contact_left_m"])) > 1e-3)
+    nearest = min(np.abs(0.5 * (t.y[i] + t.y[i + 1])))
+    assert min(abs(y) for y in jumps) == pytest.approx(nearest, abs=1e-9) and nearest < 1e-3
     assert contact_jumps("fit:S1002CN") == ()
     result = CliRunner().invoke(main, ["critical", "--model", "cooperrider", "--vmin", "60", "--vmax", "150"])
     assert result.exit_code == 0 and "warning: the contact point jumps at y = 0.23 mm" in result.output

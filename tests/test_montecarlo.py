@@ -32,14 +32,35 @@ def test_results_do_not_depend_on_the_number_of_workers():
     assert serial.src == pooled.src
 
 
+def linear_src(sigma: dict[str, float]) -> dict[str, float]:
+    """Second method for the SRCs: first-order propagation, SRC_i = (dVc/dln p_i) sigma_i / sigma_V
+    with sigma_V^2 = sum_j (dVc/dln p_j sigma_j)^2, the derivatives by central differences."""
+    from railhopf.analysis import critical_speed
+    from railhopf.models import get_model, load_parameters
+
+    model = get_model("srt6")
+    pset = load_parameters(model, "srt")
+    grad = {}
+    for k in SEED_VARY:
+        v, h = pset.values[k], 1e-3 * pset.values[k]
+        up, down = (critical_speed(model, pset.with_values(model, {k: v + d}), 20.0, 80.0).critical_speed_m_s
+                    for d in (h, -h))
+        grad[k] = (up - down) / (2 * h) * v
+    sigma_v = np.sqrt(sum((grad[k] * sigma[k]) ** 2 for k in SEED_VARY))
+    return {k: grad[k] * sigma[k] / sigma_v for k in SEED_VARY}
+
+
 def test_reproduces_seed_table_3():
     """Seed 003: 10,000 samples, sigma 10 %: mean 43.44 m/s; SRC Kwx 0.6014, conicity -0.7640."""
     with local_executor(2) as ex:
         mc = monte_carlo("srt6", "srt", SEED_VARY, 10_000, 0.10, seed=1, executor=ex)
     assert mc.ok.all()
     assert mc.mean_m_s == pytest.approx(43.44, rel=0.01)
-    assert mc.src["Kwx"] == pytest.approx(0.6014, abs=0.06)
+    assert mc.src["Kwx"] == pytest.approx(0.6014, abs=0.06)  # docs/models/srt6.md explains the gap
     assert mc.src["lam"] == pytest.approx(-0.7640, abs=0.06)
+    linear = linear_src({k: 0.10 for k in SEED_VARY})
+    for k in SEED_VARY:
+        assert mc.src[k] == pytest.approx(linear[k], abs=0.03)
     assert mc.r2 > 0.95
     lo, hi = mc.src_ci95["Kwx"]
     assert lo < mc.src["Kwx"] < hi and hi - lo < 0.05
@@ -51,7 +72,9 @@ def test_src_of_kwx_grows_with_its_uncertainty(sigma_kwx, published):
     """Seed 003 sec. III.C: SRC of Kwx 0.3219 / 0.6014 / 0.8213 at sigma(Kwx) = 5 / 10 / 20 %."""
     with local_executor(2) as ex:
         mc = monte_carlo("srt6", "srt", SEED_VARY, 10_000, 0.10, {"Kwx": sigma_kwx}, seed=1, executor=ex)
-    assert mc.src["Kwx"] == pytest.approx(published, abs=0.06)
+    assert mc.src["Kwx"] == pytest.approx(published, abs=0.06)  # docs/models/srt6.md explains the gap
+    linear = linear_src({**{k: 0.10 for k in SEED_VARY}, "Kwx": sigma_kwx})
+    assert mc.src["Kwx"] == pytest.approx(linear["Kwx"], abs=0.03)
 
 
 class _InterruptedExecutor:

@@ -4,7 +4,6 @@ derivatives at the equilibrium, the ramp from long time integrations."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from railhopf.analysis import ramp

@@ -145,8 +145,7 @@ def test_subcritical_normal_form_jumps_fold_and_hysteresis():
     assert jumps["down"].from_speed_m_s == r.nonlinear_critical_speed_m_s and jumps["down"].to_amplitude_m == 0.0
     down = r.down
     periodic = down.state == "periodic"
-    assert np.all(down.speeds[periodic] >= fold) and np.all(down.speeds[down.speeds > fold + 0.02] == down.speeds[
-        (down.speeds > fold + 0.02) & periodic])
+    assert np.all(down.speeds[periodic] >= fold) and periodic[down.speeds > fold + 0.02].all()
     np.testing.assert_allclose(down.amplitude_m[periodic], subcritical_amplitude(down.speeds[periodic], p), rtol=2e-3)
 
 
@@ -248,7 +247,12 @@ def test_period_and_symmetry_from_the_poincare_points(k, a, b, period, symmetric
     if period:
         assert list(r.up.symmetric) == [symmetric] * 2 and r.up.regime == [f"period-{period}"] * 2
     else:
-        assert r.up.regime == ["quasi-periodic"] * 2 and np.all(r.up.lyapunov_1_s * 10.0 < 2.0)
+        assert r.up.regime == ["quasi-periodic"] * 2
+        # the true largest exponent of a quasi-periodic motion is 0: the finite-time estimate falls
+        # like 1/t_record (0.10 at 10 s), unlike a chaotic one (Sprott's flow below: 0.055 at 400 s)
+        longer = ramp(model, pset, 1.0, 2.0, 1.0, direction="up", coordinate="q", t_record=40.0, workers=1,
+                      init=model.initial(a, b, pset.values))
+        assert np.all(longer.up.lyapunov_1_s < 0.4 * r.up.lyapunov_1_s) and np.all(longer.up.lyapunov_1_s < 0.03)
     if period == 2:
         maxima = r.up.poincare_value[(r.up.poincare_index == 0) & (r.up.poincare_extremum == 1)]
         np.testing.assert_allclose(np.sort(np.unique(maxima.round(9))), [a - b, a + b], atol=1e-9)

@@ -39,7 +39,8 @@ def test_critical_speed_matches_the_seed(srt6, pset, published):
     A = Srt6Numpy(load_parameters(srt6, pset).values).state_matrix
     assert np.linalg.eigvals(A(res.critical_speed_m_s - 0.01)).real.max() < 0
     assert np.linalg.eigvals(A(res.critical_speed_m_s + 0.01)).real.max() > 0
-    assert abs(res.eigenvalue.imag) / (2 * np.pi) == pytest.approx(res.frequency_hz)
+    w = np.linalg.eigvals(A(res.critical_speed_m_s))
+    assert res.frequency_hz == pytest.approx(abs(w[np.argmax(w.real)].imag) / (2 * np.pi), rel=1e-6)
 
 
 def test_critical_speed_falls_as_conicity_rises(srt6):

@@ -88,3 +88,21 @@ def test_conicity_curve_of_unequal_radii_stops_where_the_motion_leaves_the_table
     doc = json.loads(result.output)
     assert doc["curve_stopped"] and "leaves the table's range" in doc["curve_stopped"]
     assert doc["curve"][-1][0] < 0.008 and len(doc["curve"]) == len(doc["curve_harmonic"])
+
+
+def test_conicity_of_an_rsgeo_table_by_its_shipped_name(tmp_path):
+    """`--table` takes an RSGEO file and a shipped table's name: the shipped DYTSI table by name and
+    a copy of the file by path give the same conicity, and EN 15302 and harmonic linearisation
+    agree within a few per cent on its tread."""
+    from railhopf._paths import data_dir
+
+    name = "S1002_UIC60_1in40_rsgeo_dytsi_r0425.dat"
+    copy = tmp_path / "rsgeo.dat"
+    copy.write_text((data_dir() / "contact" / name).read_text())
+    by_name = json.loads(run("conicity", "--table", name, "--json").output)
+    by_path = json.loads(run("conicity", "--table", str(copy), "--json").output)
+    assert by_name["tan_gamma_e"] == by_path["tan_gamma_e"]
+    assert by_name["tan_gamma_e"] == pytest.approx(by_name["tan_gamma_e_harmonic"], rel=0.05)
+    assert by_name["flange_clearance_m"] == pytest.approx(0.00781, abs=1e-5)  # contact angle > 0.25 rad from 7.81 mm
+    result = run("conicity", "--table", str(tmp_path / "missing.csv"))
+    assert result.exit_code == 1 and "unknown contact source" in result.output

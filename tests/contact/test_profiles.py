@@ -57,19 +57,22 @@ def test_60e1_canted_matches_manchester_rail_points():
     assert 7.0 < fit.x[0] < 8.0 and abs(fit.x[1]) < 0.05
 
 
-@pytest.mark.parametrize("rail, half_width, gauge_y", [("60E1", 35.9998, 35.981), ("54E1", 35.0001, None)])
-def test_rail_heads_are_tangent_arcs(rail, half_width, gauge_y):
+# End of R13 (the flank's start) and the 14 mm gauge point of the uncanted heads [mm], from EN 13674-1's
+# breakpoint widths (head width 72 / 70 mm; as collected in the project's reference data, not the code)
+@pytest.mark.parametrize("rail, end13, gauge_y", [("60E1", (35.9998, 14.300), 35.981),
+                                                  ("54E1", (35.0001, 14.100), None)])
+def test_rail_heads_are_tangent_arcs(rail, end13, gauge_y):
     # value and slope continuous at every breakpoint of the R300 / R80 / R13 / 1:20 construction
     from railhopf.contact.profiles import _RAIL_HEADS, _r13_tangent_point
 
-    w300, _, w80, _, end13 = _RAIL_HEADS[rail]
+    w300, _, w80, _, _ = _RAIL_HEADS[rail]
     for y in (w300, w80, _r13_tangent_point(rail)[0]):
         z = rail_head_depth_mm([y - 1e-9, y + 1e-9, y - 1e-6, y + 1e-6], rail)
         assert abs(z[0] - z[1]) < 1e-6
         assert (z[2] - z[0]) / -1e-6 == pytest.approx((z[3] - z[1]) / 1e-6, rel=1e-3)
     # the flank starts where the standard puts the end of R13 (its breakpoints are rounded to 1e-4 mm)
-    assert _r13_tangent_point(rail) == pytest.approx((half_width, end13[1]), abs=3e-4)
-    if gauge_y is not None:  # definitions.md: the 14 mm gauge point of the uncanted 60E1
+    assert _r13_tangent_point(rail) == pytest.approx(end13, abs=3e-4)
+    if gauge_y is not None:  # the 14 mm gauge point of the uncanted 60E1
         y = np.linspace(30, 36.5, 650001)
         assert y[np.argmin(np.abs(rail_head_depth_mm(y, rail) - 14.0))] == pytest.approx(gauge_y, abs=2e-3)
 

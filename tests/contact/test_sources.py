@@ -111,7 +111,7 @@ def test_seed000_fits_and_cone(coarse_table):
     assert got["normal_left_N"][2] == pytest.approx(111720 / 2)
     assert src.lookup(np.array([0.0061]))["status"][0] == 1
     lma = seed000_source("LMA", mech).lookup(np.array([0.001]))
-    assert lma["r_left_m"][0] == pytest.approx(0.46 + 0.03695e-3 + 4.799e-6 + 561.3e-9)
+    assert lma["r_left_m"][0] - 0.46 == pytest.approx(0.03695e-3 + 4.799e-6 + 561.3e-9, abs=1e-13)
 
     cone = linear_cone_source(0.46, 0.05, mech, delta0=0.02, y_max=0.008).lookup(y[1:4])
     np.testing.assert_allclose(cone["r_left_m"] - cone["r_right_m"], 2 * 0.05 * y[1:4], atol=1e-15)

@@ -24,6 +24,6 @@ def main() -> None:
     """railhopf: railway vehicle hunting stability."""
 
 
-for _command in (models, critical, normal_form, simulate, montecarlo, ramp_command, continuous_ramp_command, contact, conicity,
-                 compare_command):
+for _command in (models, critical, normal_form, simulate, montecarlo, ramp_command, continuous_ramp_command, contact,
+                 conicity, compare_command):
     main.add_command(_command)

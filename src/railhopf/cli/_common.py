@@ -12,6 +12,7 @@ from typing import Any
 import click
 import numpy as np
 from rich.console import Console
+from rich.table import Table
 
 from railhopf.analysis._common import resolve
 from railhopf.errors import InputError, RailhopfError
@@ -19,12 +20,25 @@ from railhopf.models.base import ModelPlugin
 from railhopf.models.parameters import ParameterSet, parse_assignments
 
 __all__ = ["console", "model_options", "emit_json", "resolve_model", "reports_errors", "progress_bar",
-           "FAILED_SPEEDS_EXIT"]
+           "quantity_table", "speed_text", "FAILED_SPEEDS_EXIT"]
 
 console = Console(stderr=True)
 
 #: Exit status of a ramp that finished, every output written, with failed speeds.
 FAILED_SPEEDS_EXIT = 3
+
+
+def quantity_table(title: str) -> Table:
+    """A Rich table of (quantity, value) rows, the summary every command prints."""
+    table = Table(title=title)
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    return table
+
+
+def speed_text(v: float) -> str:
+    """A speed [m/s] for a summary table, "-" when not found (NaN)."""
+    return "-" if math.isnan(v) else f"{v:.4g} m/s"
 
 
 def model_options(f: Callable) -> Callable:

@@ -11,7 +11,8 @@ import numpy as np
 from railhopf.cli._common import emit_json, reports_errors
 from railhopf.contact.conicity import conicity_curve, equivalent_conicity, harmonic_conicity
 from railhopf.contact.geometry import WheelRailPair, displacements
-from railhopf.contact.table import DEFAULT_POISSON_RATIO, DEFAULT_SHEAR_MODULUS, ContactTable, build_table, read_table
+from railhopf.contact.sources import table_from_spec
+from railhopf.contact.table import DEFAULT_POISSON_RATIO, DEFAULT_SHEAR_MODULUS, ContactTable, build_table
 from railhopf.contact.table import write_table as write_contact_table
 from railhopf.errors import AnalysisError, InputError
 from railhopf.io import save_figure
@@ -115,8 +116,9 @@ def contact(out, plot, as_json, **params):
 
 
 @click.command()
-@click.option("--table", "table_path", type=click.Path(dir_okay=False), default=None,
-              help="Contact table (CSV from `railhopf contact`); otherwise the profile options build one.")
+@click.option("--table", "table_path", default=None,
+              help="Contact table: a CSV from `railhopf contact`, an RSGEO table, or a shipped table's name; "
+                   "otherwise the profile options build one.")
 @pair_options
 @click.option("--amplitude", default=0.003, show_default=True, type=float, help="Amplitude [m].")
 @click.option("--plot", type=click.Path(dir_okay=False), default=None, help="PNG of conicity against amplitude.")
@@ -124,7 +126,7 @@ def contact(out, plot, as_json, **params):
 @reports_errors
 def conicity(table_path, amplitude, plot, as_json, **params):
     """Equivalent conicity (EN 15302 integration; harmonic linearisation for comparison)."""
-    table = read_table(table_path) if table_path else table_from_options(params, "contact")
+    table = table_from_spec(table_path) if table_path else table_from_options(params, "contact")
     y, dr = table.y, table.radius_difference
     reach = min(y[-1], -y[0])
     if not 0.0 < amplitude <= reach:

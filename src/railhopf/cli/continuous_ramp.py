@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 
 import click
 from rich.console import Console
-from rich.table import Table
 
 from railhopf.analysis.continuous_ramp import continuous_ramp
-from railhopf.cli._common import FAILED_SPEEDS_EXIT, emit_json, model_options, reports_errors, resolve_model
+from railhopf.cli._common import (FAILED_SPEEDS_EXIT, emit_json, model_options, quantity_table, reports_errors,
+                                  resolve_model, speed_text)
 from railhopf.io import save_figure, write_csv, write_json
 from railhopf.models.parameters import parse_assignments
 
@@ -56,15 +55,12 @@ def continuous_ramp_command(model, params, overrides, vmin, vmax, rate, directio
     if as_json:
         emit_json(r.to_dict())
     else:
-        table = Table(title=f"{r.model} ({r.parameter_set}): continuous ramp of {r.coordinate} at {rate:g} m/s^2")
-        table.add_column("quantity")
-        table.add_column("value", justify="right")
-        fmt = lambda v: "-" if math.isnan(v) else f"{v:.4g} m/s"  # noqa: E731
+        table = quantity_table(f"{r.model} ({r.parameter_set}): continuous ramp of {r.coordinate} at {rate:g} m/s^2")
         for b in r.branches:
             if b.direction == "up":
-                table.add_row(f"oscillation above {threshold:g} going up", fmt(b.onset_m_s))
+                table.add_row(f"oscillation above {threshold:g} going up", speed_text(b.onset_m_s))
             else:
-                table.add_row(f"last oscillation above {threshold:g} going down", fmt(b.extinction_m_s))
+                table.add_row(f"last oscillation above {threshold:g} going down", speed_text(b.extinction_m_s))
             table.add_row(f"Poincare points ({b.direction})", str(b.value.size))
         Console().print(table)
     if failed:

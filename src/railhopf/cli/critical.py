@@ -8,7 +8,8 @@ from rich.console import Console
 from rich.table import Table
 
 from railhopf.analysis.critical import critical_speed, modes, parse_sweep, root_locus, sweep
-from railhopf.cli._common import emit_json, model_options, progress_bar, reports_errors, resolve_model
+from railhopf.cli._common import (emit_json, model_options, progress_bar, quantity_table, reports_errors,
+                                  resolve_model)
 from railhopf.io import save_figure
 
 
@@ -81,9 +82,7 @@ def critical(model, params, overrides, vmin, vmax, scan_step, sweep_spec, plot, 
     if as_json:
         emit_json(res.to_dict())
         return
-    table = Table(title=f"{plugin.name} ({pset.name}): linear critical speed")
-    table.add_column("quantity")
-    table.add_column("value", justify="right")
+    table = quantity_table(f"{plugin.name} ({pset.name}): linear critical speed")
     table.add_row("critical speed", f"{res.critical_speed_m_s:.2f} m/s ({res.critical_speed_m_s * 3.6:.1f} km/h)")
     table.add_row("hunting frequency", f"{res.frequency_hz:.3f} Hz")
     table.add_row("eigenvalue", f"{res.eigenvalue.real:.2e} {res.eigenvalue.imag:+.4f}i 1/s")

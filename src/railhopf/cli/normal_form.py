@@ -9,7 +9,8 @@ from rich.table import Table
 from railhopf.analysis.critical import parse_sweep
 from railhopf.analysis.normal_form import normal_form as compute_normal_form
 from railhopf.analysis.normal_form import normal_form_map
-from railhopf.cli._common import emit_json, model_options, progress_bar, reports_errors, resolve_model
+from railhopf.cli._common import (emit_json, model_options, progress_bar, quantity_table, reports_errors,
+                                  resolve_model)
 from railhopf.io import save_figure
 
 
@@ -55,9 +56,7 @@ def normal_form(model, params, overrides, vmin, vmax, coordinate, map_spec, plot
     if as_json:
         emit_json(nf.to_dict())
         return
-    table = Table(title=f"{plugin.name} ({pset.name}): Hopf normal form")
-    table.add_column("quantity")
-    table.add_column("value", justify="right")
+    table = quantity_table(f"{plugin.name} ({pset.name}): Hopf normal form")
     table.add_row("critical speed", f"{nf.critical_speed_m_s:.3f} m/s")
     table.add_row("frequency", f"{nf.frequency_hz:.3f} Hz")
     table.add_row("smooth field", "yes" if nf.smooth else "no (|x| x terms: averaged normal form)")

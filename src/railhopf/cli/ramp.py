@@ -9,11 +9,10 @@ from pathlib import Path
 import click
 import numpy as np
 from rich.console import Console
-from rich.table import Table
 
 from railhopf.analysis.ramp import Ramp, ramp, ramp_speeds
-from railhopf.cli._common import (FAILED_SPEEDS_EXIT, _plain, emit_json, model_options, progress_bar, reports_errors,
-                                  resolve_model)
+from railhopf.cli._common import (FAILED_SPEEDS_EXIT, _plain, emit_json, model_options, progress_bar, quantity_table,
+                                  reports_errors, resolve_model, speed_text)
 from railhopf.io import save_figure, write_csv, write_json
 from railhopf.models.parameters import parse_assignments
 
@@ -115,13 +114,10 @@ def ramp_command(model, params, overrides, vmin, vmax, step, direction, t_settle
     if as_json:
         emit_json(r.to_dict())
     else:
-        table = Table(title=f"{r.model} ({r.parameter_set}): ramp of {r.coordinate}, {vmin:g} to {vmax:g} m/s "
-                            f"in steps of {step:g} m/s")
-        table.add_column("quantity")
-        table.add_column("value", justify="right")
-        fmt = lambda v: "-" if np.isnan(v) else f"{v:.4g} m/s"  # noqa: E731
-        table.add_row("stationary solution lost going up", fmt(r.hopf_speed_up_m_s))
-        table.add_row("nonlinear critical speed (down)", fmt(r.nonlinear_critical_speed_m_s))
+        table = quantity_table(f"{r.model} ({r.parameter_set}): ramp of {r.coordinate}, {vmin:g} to {vmax:g} m/s "
+                               f"in steps of {step:g} m/s")
+        table.add_row("stationary solution lost going up", speed_text(r.hopf_speed_up_m_s))
+        table.add_row("nonlinear critical speed (down)", speed_text(r.nonlinear_critical_speed_m_s))
         for j in r.jumps:
             table.add_row(f"jump ({j.direction})", f"{j.from_speed_m_s:.4g} -> {j.to_speed_m_s:.4g} m/s: "
                                                    f"{j.from_amplitude_m:.4g} -> {j.to_amplitude_m:.4g}")

@@ -33,7 +33,7 @@ if TYPE_CHECKING:  # the compiled kernel is imported lazily so that pure-Python 
     from railhopf._core import contact as _contact
 
 __all__ = ["table_source", "seed000_source", "linear_cone_source", "centred_mechanics", "seed000_fits",
-           "source_from_spec", "contact_jumps"]
+           "table_from_spec", "source_from_spec", "contact_jumps"]
 
 
 def _core_contact():
@@ -107,26 +107,35 @@ def linear_cone_source(r0: float, conicity: float, mechanics: _contact.ContactMe
 DEFAULT_MECHANICS_TABLE = "S1002_60E1_1in40_g1435_fb1360_r046"
 
 
-def _shipped_table(name: str) -> Path:
-    """Path of a table shipped in ``data/contact``: a railhopf table by name (``.csv`` optional) or
-    an RSGEO table by file name."""
-    folder = data_dir() / "contact"
-    return folder / name if Path(name).suffix else folder / f"{name}.csv"
+def table_from_spec(spec: str) -> ContactTable:
+    """The contact table named by ``spec``: a path to a railhopf table
+    (``.csv``) or an RSGEO table (any other suffix), or a table shipped in ``data/contact`` (a
+    railhopf table by name, ``.csv`` optional; an RSGEO table by file name)."""
+    from railhopf.contact.table import read_rsgeo, read_table
+
+    path = Path(spec)
+    if not path.exists():
+        folder = data_dir() / "contact"
+        path = folder / spec if path.suffix else folder / f"{spec}.csv"
+        if not path.is_file():
+            names = ", ".join(sorted(p.name if p.suffix != ".csv" else p.stem for p in folder.glob("S*.*")))
+            raise InputError(f"unknown contact source '{spec}': not a file; shipped tables: {names}; "
+                             "or fit:S1002CN, fit:LMA, cone:CONICITY")
+    return read_table(path) if path.suffix == ".csv" else read_rsgeo(path)
 
 
 @functools.lru_cache(maxsize=32)
 def source_from_spec(spec: str):
     """The contact source named by ``spec`` (cached per process), for models with ``uses_contact``.
 
-    ``spec`` is one of: a table shipped in ``data/contact`` (file name, ``.csv`` optional, e.g. the
-    RSGEO table ``S1002_UIC60_1in40_rsgeo_dytsi_r0425.dat``); a path
-    to a railhopf table (``.csv``) or an RSGEO table (any other suffix); ``fit:S1002CN`` or
+    ``spec`` is one of: a table (:func:`table_from_spec`: a file, or shipped in ``data/contact``
+    such as the RSGEO table ``S1002_UIC60_1in40_rsgeo_dytsi_r0425.dat``); ``fit:S1002CN`` or
     ``fit:LMA`` (seed 000's polynomial fits); ``cone:CONICITY`` (linear cone at r0 = 0.46 m).
     Fits and cones take their constant contact mechanics (semi-axes, Kalker coefficients, axle
     load) and their centred contact angle and half contact distance from the S1002/60E1 1:40
     table at r0 = 0.46 m.
     """
-    from railhopf.contact.table import read_rsgeo, read_table
+    from railhopf.contact.table import read_table
 
     kind, sep, rest = spec.partition(":")
     if sep and kind in ("fit", "cone"):
@@ -142,17 +151,7 @@ def source_from_spec(spec: str):
         except ValueError:
             raise InputError(f"contact source '{spec}': cone:CONICITY needs a number") from None
         return linear_cone_source(0.46, conicity, mech, delta0=delta0, half_distance=half)
-    path = Path(spec)
-    if not path.exists():
-        shipped = _shipped_table(spec)
-        if not shipped.is_file():
-            names = ", ".join(sorted(p.name if p.suffix != ".csv" else p.stem
-                                     for p in (data_dir() / "contact").glob("S*.*")))
-            raise InputError(f"unknown contact source '{spec}': not a file; shipped tables: {names}; "
-                             "or fit:S1002CN, fit:LMA, cone:CONICITY")
-        path = shipped
-    table = read_table(path) if path.suffix == ".csv" else read_rsgeo(path)
-    return table_source(table)
+    return table_source(table_from_spec(spec))
 
 
 @functools.lru_cache(maxsize=32)
@@ -160,14 +159,9 @@ def contact_jumps(spec: str, jump: float = 1e-3) -> tuple[float, ...]:
     """Lateral displacements [m] of a table source at which a wheel's contact point jumps (its
     lateral position changes by more than ``jump`` [m] between neighbouring rows); empty for fits
     and cones. Near y = 0 such a jump makes the linearised model depend on the table's spacing."""
-    from railhopf.contact.table import read_rsgeo, read_table
-
     if spec.partition(":")[0] in ("fit", "cone") and ":" in spec:
         return ()
-    path = Path(spec)
-    if not path.exists():
-        path = _shipped_table(spec)
-    table = read_table(path) if path.suffix == ".csv" else read_rsgeo(path)
+    table = table_from_spec(spec)
     y = table.y
     found = set()
     for side in ("left", "right"):
