@@ -205,3 +205,24 @@ def test_a_ramp_on_a_local_cluster_gives_the_serial_and_the_pools_results():
             assert a.speeds.size == 4
             np.testing.assert_array_equal(a.amplitude_m, b.amplitude_m)
             np.testing.assert_array_equal(a.state, b.state)
+
+
+def test_compare_on_a_pool_and_a_local_cluster_gives_the_serial_rows():
+    """One task per parameter set and contact source (Hopf point, type, continuation, down ramp):
+    the same rows, in the same order, on every engine; the rows' values are checked against closed
+    forms in tests/test_continuation.py."""
+    from railhopf.analysis import compare
+    from railhopf.models import get_model, load_parameters
+
+    plugin = get_model("rigid-bogie")
+    sets = [load_parameters(plugin, "s1002cn"),
+            load_parameters(plugin, "s1002cn", {"cd1": 1e5, "cd3": -1e10, "cd5": 2e14, "vd_break": 1e3})]
+    kw = dict(model="rigid-bogie", params=sets, coordinate="yt", bottom=0.8, step=0.01, t_settle=20.0, t_record=5.0,
+              continuation=True)
+    serial = compare(**kw).to_dict()
+    with local_executor(2) as ex:
+        pooled = compare(**kw, executor=ex).to_dict()
+    with DaskExecutor(local_workers=2) as ex:
+        dask = compare(**kw, executor=ex).to_dict()
+    assert [r["bifurcation"] for r in serial["rows"]] == ["supercritical", "subcritical"]
+    assert json.dumps(pooled) == json.dumps(serial) == json.dumps(dask)  # NaN fields too

@@ -3,6 +3,7 @@ ranking against the Monte Carlo SRCs, engine independence and bad input (issue 1
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -85,3 +86,44 @@ def test_bad_input_is_one_line(args, text):
     assert result.exit_code == 1 and isinstance(result.exception, SystemExit), result.output
     lines = [line for line in result.output.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("Error: ") and text in lines[0], result.output
+
+
+class _InterruptedExecutor:
+    """Delivers the first task, then behaves as if the user pressed Ctrl-C."""
+
+    def map(self, fn, items):
+        items = iter(items)
+        yield fn(next(items))
+        raise KeyboardInterrupt
+
+
+def test_an_interrupted_study_resumes_from_its_store_with_the_uninterrupted_indices(tmp_path):
+    from railhopf.errors import InputError
+
+    kw = dict(model="srt6", params="srt", vary=["Kwx", "lam"], method="sobol", samples=64, seed=5)
+    full = sensitivity(**kw)  # no store, one go
+    with pytest.raises(KeyboardInterrupt):
+        sensitivity(**kw, executor=_InterruptedExecutor(), batch=40, store=str(tmp_path))
+    resumed = sensitivity(**kw, store=str(tmp_path), resume=True, batch=9)
+    assert resumed.store_counts == {"runs": 256, "from_store": 40, "computed": 216}
+    np.testing.assert_array_equal(resumed.values, full.values)
+    assert resumed.indices == full.indices
+    with pytest.raises(InputError, match="distributions: store"):  # another sigma: another study
+        sensitivity(**{**kw, "samples": 64}, sigma=0.05, store=str(tmp_path), resume=True)
+
+
+def test_the_cli_writes_the_indices_their_figure_and_the_store_and_resumes(tmp_path):
+    args = ["sensitivity", "--model", "srt6", "--vary", "Kwx,lam,Cty", "--samples", "16", "--workers", "1",
+            "--out", str(tmp_path)]
+    first = CliRunner().invoke(main, args)
+    assert first.exit_code == 0, first.output
+    for name in ("indices.json", "runs.csv", "indices.png", "results.sqlite"):
+        assert (tmp_path / name).stat().st_size > 0
+    doc = json.loads((tmp_path / "indices.json").read_text())
+    again = CliRunner().invoke(main, args + ["--resume", "--json"])
+    assert again.exit_code == 0, again.output
+    assert "resumed: 80 of 80 runs" in again.output
+    redo = json.loads(again.output[again.output.index("{"):])
+    assert redo["indices"] == doc["indices"] and redo["store"] == {"runs": 80, "from_store": 80, "computed": 0}
+    morris = CliRunner().invoke(main, args[:-1] + [str(tmp_path / "m"), "--method", "morris"])
+    assert morris.exit_code == 0 and (tmp_path / "m" / "indices.png").stat().st_size > 0, morris.output

@@ -13,6 +13,7 @@ kernel objects, and workers rebuild the models.
 
 from __future__ import annotations
 
+import itertools
 import math
 import multiprocessing
 import os
@@ -43,6 +44,39 @@ ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THRE
 
 class Executor(Protocol):
     def map(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]: ...
+
+
+class Running:
+    """The results of tasks already submitted, ``(index, result)`` as each finishes. Stopping
+    early (``close``, also when the consumer of a generator holding it stops: Ctrl-C, an error)
+    cancels the tasks not finished, whether or not any result was read."""
+
+    def __init__(self, results: Iterator[tuple[int, Any]], cancel: Callable[[], None]):
+        self._results, self._cancel, self._closed = results, cancel, False
+
+    def __iter__(self) -> Running:
+        return self
+
+    def __next__(self) -> tuple[int, Any]:
+        try:
+            return next(self._results)
+        except StopIteration:
+            self._closed = True
+            raise
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._cancel()
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:  # noqa: BLE001 - an executor already shut down
+            pass
 
 
 class SerialExecutor:
@@ -91,23 +125,15 @@ class LocalPool(ProcessPoolExecutor):
 
         return gen()
 
-    def map_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[tuple[int, Any]]:
+    def map_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Running:
         """``(index, result)`` of every item as its task finishes (submitted here, at once)."""
-        items = list(items)
         futures = {self.submit(fn, item): i for i, item in enumerate(items)}
 
-        def gen() -> Iterator[tuple[int, Any]]:
-            done = 0
-            try:
-                for f in as_completed(futures):
-                    done += 1
-                    yield futures[f], f.result()
-            except BaseException:  # includes GeneratorExit: the consumer stopped early
-                if done < len(items):
-                    self.terminate()
-                raise
+        def cancel() -> None:
+            if not all(f.done() for f in futures):
+                self.terminate()
 
-        return gen()
+        return Running(((futures[f], f.result()) for f in as_completed(futures)), cancel)
 
     def terminate(self) -> None:
         """Cancel pending work and terminate the worker processes."""
@@ -169,34 +195,70 @@ def _timed(task: tuple[Callable[[Any], Any], list[Any]]) -> list[tuple[float, An
 def batched(executor: Any, fn: Callable[[Any], Any], items: list[Any], batch: int | None = None
             ) -> Iterator[list[tuple[int, Any]]]:
     """Run ``fn`` on every item through ``executor``, several items per task; yield, as each task
-    finishes, the ``(index, result)`` of its items. ``batch`` items per task; None: a first round
-    of two items on each worker measures the time per item (the second item of a task: the first
-    also pays for the worker's imports and model caches), and as soon as the first of them returns,
-    the other items are submitted in tasks of :func:`batch_size` (while the rest of the first round
-    runs, so no worker waits). The results do not depend on the grouping."""
+    finishes, the ``(index, result)`` of its items. ``batch`` items per task; None: sized from the
+    measured time per item, with one round trip to the workers where the items are short. A first
+    round of two items on each worker is submitted at once, while this process runs the first item
+    itself. If that item is short (under TASK_S / 4), this process also times the second (the first
+    paid for the imports and model caches) and submits all the others at once in tasks of
+    :func:`batch_size`; otherwise the others are sized from the first round's second items, as soon
+    as one returns (while the rest of the first round runs, so no worker waits). The results do not
+    depend on the grouping, nor on where an item runs."""
     items = list(items)
     n, workers = len(items), workers_of(executor)
+    submitted: list[Any] = []
 
     def run(groups: list[list[int]]) -> Iterator[tuple[list[int], list[tuple[float, Any]]]]:
         done = unordered(executor, _timed, [(fn, [items[i] for i in g]) for g in groups])  # submitted here
+        submitted.append(done)
         return ((groups[t], out) for t, out in done)
 
-    if batch is not None:
-        if not (isinstance(batch, int) and batch >= 1):
-            raise InputError(f"batch = {batch} must be a positive integer (items per task)")
-        for g, out in run([list(range(i, min(i + batch, n))) for i in range(0, n, batch)]):
+    def chunks(lo: int, b: int) -> list[list[int]]:
+        return [list(range(i, min(i + b, n))) for i in range(lo, n, b)]
+
+    try:
+        if batch is not None:
+            if not (isinstance(batch, int) and batch >= 1):
+                raise InputError(f"batch = {batch} must be a positive integer (items per task)")
+            tasks = run(chunks(0, batch))
+        else:
+            tasks = _sized(items, fn, executor, run, chunks)
+        for g, out in tasks:
             yield list(zip(g, (r for _, r in out)))
+    finally:  # stopped early (Ctrl-C, an error): cancel what was submitted, read or not
+        for done in submitted:
+            if hasattr(done, "close"):
+                done.close()
+
+
+def _sized(items: list[Any], fn: Callable[[Any], Any], executor: Any, run: Callable, chunks: Callable
+           ) -> Iterator[tuple[list[int], list[tuple[float, Any]]]]:
+    """The tasks of :func:`batched` without ``batch``: (item indices, [(seconds, result)]) as they finish."""
+    n, workers = len(items), workers_of(executor)
+    if n == 0:
         return
-    first = min(n, 2 * workers)
-    probe = run([list(range(i, min(i + 2, first))) for i in range(0, first, 2)])
-    rest: Iterator = iter(())
+    serial = isinstance(executor, SerialExecutor)
+    first = min(n, 2 if serial else 2 + 2 * workers)
+    # the workers' first round (two items each), submitted before this process runs the first item
+    probe = iter(()) if serial else run([list(range(i, min(i + 2, first))) for i in range(2, first, 2)])
+    t0, r0 = _timed((fn, [items[0]]))[0]
+    yield [0], [(t0, r0)]
+    if n == 1:
+        yield from probe
+        return
+    if t0 < TASK_S / 4:  # short items: time the second here, then submit all the others at once
+        t1, r1 = _timed((fn, [items[1]]))[0]
+        rest = run(chunks(first, batch_size(n - first, t1, workers))) if first < n else iter(())
+        yield [1], [(t1, r1)]
+        yield from itertools.chain(probe, rest)
+        return
+    # long items (or a slow first call): the others sized from the first of the workers' second items
+    probe = itertools.chain(probe, run([[1]]))
+    rest = iter(())
     for k, (g, out) in enumerate(probe):
         if k == 0 and first < n:
-            b = batch_size(n - first, out[-1][0], workers)
-            rest = run([list(range(i, min(i + b, n))) for i in range(first, n, b)])  # submitted now
-        yield list(zip(g, (r for _, r in out)))
-    for g, out in rest:
-        yield list(zip(g, (r for _, r in out)))
+            rest = run(chunks(first, batch_size(n - first, out[-1][0], workers)))  # submitted now
+        yield g, out
+    yield from rest
 
 
 class DaskExecutor:
@@ -239,21 +301,15 @@ class DaskExecutor:
             self._workers = max(1, sum(self.client.nthreads().values()))
         return self._workers
 
-    def map_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[tuple[int, Any]]:
+    def map_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Running:
+        """``(index, result)`` of every item as its task finishes (submitted here, at once)."""
         from distributed import as_completed
 
-        items = list(items)
-        futures = self.client.map(fn, items, pure=False, retries=self.retries)
+        futures = self.client.map(fn, list(items), pure=False, retries=self.retries)
         index = {f.key: i for i, f in enumerate(futures)}
-
-        def gen() -> Iterator[tuple[int, Any]]:
-            try:
-                for f, result in as_completed(futures, loop=self.client.loop, with_results=True):
-                    yield index[f.key], result
-            finally:
-                self.client.cancel([f for f in futures if not f.done()])
-
-        return gen()
+        done = as_completed(futures, loop=self.client.loop, with_results=True)
+        return Running(((index[f.key], r) for f, r in done),
+                       lambda: self.client.cancel([f for f in futures if not f.done()]))
 
     def map(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
         items = list(items)

@@ -16,7 +16,7 @@ from railhopf.errors import RailhopfError
 
 __all__ = ["root_locus_figure", "sweep_figure", "simulation_figure", "montecarlo_figures", "ramp_figure",
            "comparison_figure", "normal_form_map_figure", "continuous_ramp_figure", "phase_portrait_figure",
-           "continuation_figure"]
+           "continuation_figure", "sensitivity_figure"]
 
 
 def root_locus_figure(locus: RootLocus, crit: CriticalSpeed | None = None, title: str = ""):
@@ -170,6 +170,49 @@ def montecarlo_figures(mc: MonteCarlo) -> dict[str, object]:
         axes[j // cols][j % cols].axis("off")
     scatter.tight_layout()
     return {"histogram.png": hist, "scatter.png": scatter}
+
+
+def sensitivity_figure(result, unit: str):
+    """Sobol: first-order (S1) and total (ST) index per parameter, bars with their bootstrap 95 %
+    intervals, 0 and 1 drawn. Morris: mu* (with its interval) against sigma of the elementary effects
+    [``unit``, the quantity's], the line sigma = mu* drawn (above it: nonlinear or interacting)."""
+    names = list(result.names)
+    what = {"linear": "linear critical speed", "nonlinear": "nonlinear critical speed",
+            "hopf-type": "Hopf type (sign of l1)"}.get(result.quantity, result.quantity.replace("index:", "index "))
+    if result.method == "sobol":
+        fig, ax = new_figure(figsize=(6.4, 1.0 + 0.55 * len(names) + 1.0))
+        y = np.arange(len(names))[::-1]
+        for k, (key, off, col) in enumerate((("S1", 0.18, "C0"), ("ST", -0.18, "C1"))):
+            v = np.array([result.indices[n][key] for n in names])
+            e = np.array([result.indices[n][f"{key}_conf"] for n in names])
+            ax.barh(y + off, v, 0.34, xerr=e, color=col, capsize=3,
+                    label={"S1": "first order S1", "ST": "total ST"}[key])
+        ax.axvline(0.0, color="0.3", lw=0.8)
+        ax.axvline(1.0, color="0.3", lw=0.8, ls=":")
+        ax.set_yticks(y, names)
+        ax.set_xlabel("Sobol index [1] (bars: 95 % bootstrap interval)")
+        ax.legend(loc="lower right", fontsize=8)
+        ax.set_title(f"{result.model} ({result.parameter_set}): Sobol indices of the {what}, "
+                     f"{result.values.size} runs", fontsize=9)
+    else:
+        fig, ax = new_figure(figsize=(6.0, 4.6))
+        mu = np.array([result.indices[n]["mu_star"] for n in names])
+        e = np.array([result.indices[n]["mu_star_conf"] for n in names])
+        sd = np.array([result.indices[n]["sigma"] for n in names])
+        ax.errorbar(mu, sd, xerr=e, fmt="o", capsize=3)
+        top = 1.1 * max(float(np.nanmax(mu + e)), float(np.nanmax(sd)), 1e-300)
+        ax.plot([0, top], [0, top], "k:", lw=0.8, label="sigma = mu*")
+        for n, a, b in zip(names, mu, sd):
+            ax.annotate(n, (a, b), xytext=(4, 4), textcoords="offset points", fontsize=8)
+        ax.set_xlim(0, top)
+        ax.set_ylim(0, top)
+        ax.set_xlabel(f"mu*, mean |elementary effect| [{unit}] (bars: 95 % interval)")
+        ax.set_ylabel(f"sigma of the elementary effects [{unit}]")
+        ax.legend(loc="upper left", fontsize=8)
+        ax.set_title(f"{result.model} ({result.parameter_set}): Morris screening of the {what}, "
+                     f"{result.values.size} runs", fontsize=9)
+    fig.tight_layout()
+    return fig
 
 
 def ramp_figure(r, title: str = ""):

@@ -26,6 +26,8 @@ from railhopf.analysis.normal_form import normal_form
 from railhopf.analysis.ramp import ramp
 from railhopf.analysis._common import MAX_AMPLITUDE, VMAX_M_S, VMIN_M_S, default_coordinate, resolve
 from railhopf.errors import AnalysisError, InputError
+from railhopf.executors import Executor, SerialExecutor, unordered
+from railhopf.models.registry import get_model
 from railhopf.models.base import ModelPlugin
 from railhopf.models.parameters import ParameterSet
 
@@ -122,6 +124,7 @@ def compare(
     ramp_down: bool = True,
     continuation: bool = False,
     progress: Callable[[str], None] | None = None,
+    executor: Executor | None = None,
 ) -> Comparison:
     """Compare ``params`` (set names, paths or :class:`ParameterSet`) under each of ``contacts``.
 
@@ -146,6 +149,11 @@ def compare(
         Also continue the periodic orbits from the Hopf point over [bottom, top] x Vc.
     progress : callable, optional
         Called with a label after each pair.
+    executor : optional
+        Runs the pairs (one task each: Hopf point, type, continuation, ramp) through
+        :mod:`railhopf.executors`, a local pool or a Dask cluster; None: one after another here.
+        The rows, in the order of ``params`` x ``contacts``, do not depend on it. On Ctrl-C the rows
+        finished so far are kept and the result is marked ``interrupted``.
     """
     if not params:
         raise InputError("compare needs at least one parameter set")
@@ -162,27 +170,44 @@ def compare(
                 "max_amplitude": max_amplitude, "ramp_down": ramp_down, "continuation": continuation}
     sets = [resolve(plugin, p)[1] for p in params]  # every set is validated before any work
     result = Comparison(plugin.name, coordinate, settings, [])
+    pairs = [replace(pset, contact=contact) if contact else pset for pset in sets
+             for contact in (contacts or [pset.contact])]
+    serial = executor is None or isinstance(executor, SerialExecutor)
+    model_ref = plugin if serial else plugin.name  # workers rebuild the model from its name
+    options = (vmin, vmax, coordinate, top, bottom, step, t_settle, t_record, perturbation, max_amplitude, ramp_down,
+               continuation)
+    done: dict[int, ComparisonRow] = {}
     try:
-        for pset in sets:
-            for contact in (contacts or [pset.contact]):
-                if _compare_row(result, plugin, replace(pset, contact=contact) if contact else pset, vmin, vmax,
-                                coordinate, top, bottom, step, t_settle, t_record, perturbation, max_amplitude,
-                                ramp_down, continuation):
-                    result.interrupted = True
-                    return result
-                if progress is not None:
-                    progress(f"{pset.name} {contact}")
+        for i, (row, interrupted) in unordered(executor or SerialExecutor(), _compare_task,
+                                               [(model_ref, ps, options) for ps in pairs]):
+            done[i] = row
+            if interrupted:  # a ramp or continuation in this process stopped by Ctrl-C
+                result.interrupted = True
+                break
+            if progress is not None:
+                progress(f"{row.parameter_set} {row.contact}")
     except KeyboardInterrupt:
         result.interrupted = True
+    result.rows = [done[i] for i in sorted(done)]
     return result
 
 
-def _compare_row(result: Comparison, plugin: ModelPlugin, ps: ParameterSet, vmin, vmax, coordinate, top, bottom,
-                 step, t_settle, t_record, perturbation, max_amplitude, ramp_down, continuation) -> bool:
-    """Append the row of one parameter set and contact source to ``result``; True if its ramp or
+def _compare_task(item: tuple) -> tuple[ComparisonRow, bool]:
+    """One parameter set with one contact source (in a worker, local or Dask): its row, and whether
+    its ramp or continuation was interrupted."""
+    model_ref, ps, options = item
+    plugin = get_model(model_ref) if isinstance(model_ref, str) else model_ref
+    rows: list[ComparisonRow] = []
+    interrupted = _compare_row(rows, plugin, ps, *options)
+    return rows[0], interrupted
+
+
+def _compare_row(rows: list[ComparisonRow], plugin: ModelPlugin, ps: ParameterSet, vmin, vmax, coordinate, top,
+                 bottom, step, t_settle, t_record, perturbation, max_amplitude, ramp_down, continuation) -> bool:
+    """Append the row of one parameter set and contact source to ``rows``; True if its ramp or
     continuation was interrupted."""
     row = ComparisonRow(ps.name, ps.contact)
-    result.rows.append(row)
+    rows.append(row)
     try:
         nf = normal_form(plugin, ps, vmin, vmax)
     except AnalysisError as exc:

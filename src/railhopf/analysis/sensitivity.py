@@ -42,7 +42,8 @@ class Sensitivity:
 
     indices: per parameter, Sobol {"S1", "S1_conf", "ST", "ST_conf"} or Morris {"mu_star",
     "mu_star_conf", "mu", "sigma"} (conf: half-width of the bootstrap 95 % interval).
-    values: the quantity of every model run [m/s]; samples: the runs' parameter values.
+    values: the quantity of every model run (its unit: m/s for the critical speeds, 1 for the Hopf
+    type, the index's for index:NAME); samples: the runs' parameter values (SI).
     """
 
     model: str
@@ -57,13 +58,14 @@ class Sensitivity:
     seed: int
     base_samples: int
     status: str = "ok"
+    store_counts: dict[str, int] | None = None  # with a store: runs, from_store, computed
 
     def to_dict(self) -> dict:
         return {"model": self.model, "parameter_set": self.parameter_set, "method": self.method,
                 "quantity": self.quantity, "status": self.status, "base_samples": self.base_samples,
                 "runs": int(self.values.size), "failed": int((~np.isfinite(self.values)).sum()),
                 "distributions": self.distributions, "indices": self.indices, "seed": self.seed,
-}
+                **({"store": dict(self.store_counts)} if self.store_counts is not None else {})}
 
 
 def salib_problem(names: Sequence[str], distributions: Mapping[str, Mapping]) -> dict:
@@ -137,6 +139,9 @@ def sensitivity(
     tol: float = SPEED_TOL_M_S,
     progress: Callable[[int], None] | None = None,
     track_run: Mapping | None = None,
+    store: str | None = None,
+    resume: bool = False,
+    batch: int | None = None,
 ) -> Sensitivity:
     """Sobol or Morris indices of ``quantity`` ("linear": the linear critical speed) over the
     parameters ``vary``: normal about the nominal values with relative ``sigma``, or uniform on
@@ -144,7 +149,11 @@ def sensitivity(
     The runs go through ``executor`` in chunks, like :func:`monte_carlo`; the numbers depend only on
     ``seed``. Sobol needs every run: a failed run is an :class:`AnalysisError` naming it.
     ``quantity="index:NAME"``: ``track_run`` the track run's settings
-    (:func:`~railhopf.analysis.quantities.index_run`)."""
+    (:func:`~railhopf.analysis.quantities.index_run`). ``store`` (a directory): every finished run is
+    written at once to its result store (:class:`~railhopf.store.ResultStore`), so that Ctrl-C, a
+    crash or SIGKILL loses no finished run; ``resume`` computes only the runs missing from the store
+    of the same study (another study's store is refused); ``store_counts`` in the result counts them.
+    ``batch``: runs per task (None: sized from the measured time per run)."""
     quantity = check_quantity(quantity)
     _check_method(method, samples)
     plugin, pset = resolve(model, params)
@@ -185,9 +194,14 @@ def sensitivity(
             raise InputError(f"--quantity {quantity} needs a track run (index_run: speed, spectrum, seed, distance)")
         settings["track_run"] = dict(track_run)
     shared = (quantity, plugin.name, pset.values, pset.contact, names, settings, pset)
-    # Ctrl-C propagates: the estimators need every run, so there is no partial result to keep.
-    results, _, interrupted = run_samples(shared, X, executor or SerialExecutor(), progress=progress)
-    if interrupted:
+    study = {"study": "sensitivity", "method": method, "quantity": quantity, "model": plugin.name,
+             "parameter_set": pset.name, "values": pset.values, "contact": pset.contact, "vary": list(names),
+             "samples": samples, "distributions": dists, "seed": seed, "vmin_m_s": vmin, "vmax_m_s": vmax,
+             "scan_step_m_s": scan_step, "tol_m_s": tol, **({"track_run": settings["track_run"]}
+                                                             if "track_run" in settings else {})}
+    results, from_store, interrupted = run_samples(shared, X, executor or SerialExecutor(), store, study, resume,
+                                                   batch, progress)
+    if interrupted:  # the estimators need every run: no partial indices (the store keeps the finished runs)
         raise KeyboardInterrupt
     Y = np.array([results[i][0] for i in range(X.shape[0])])
     failures = {i: results[i][1] for i in range(X.shape[0]) if results[i][1]}
@@ -196,4 +210,7 @@ def sensitivity(
         raise AnalysisError(f"{len(failures)} of {Y.size} runs gave no {quantity} value (first: run {first}: "
                             f"{failures[first]}); narrow --sigma/--bounds or widen --vmin/--vmax")
     indices = salib_indices(problem, method, X, Y, seed)
-    return Sensitivity(plugin.name, pset.name, method, quantity, names, dists, X, Y, indices, seed, samples)
+    counts = {"runs": int(X.shape[0]), "from_store": from_store, "computed": len(results) - from_store} \
+        if store is not None else None
+    return Sensitivity(plugin.name, pset.name, method, quantity, names, dists, X, Y, indices, seed, samples,
+                       store_counts=counts)

@@ -9,9 +9,11 @@ from rich.console import Console
 from rich.table import Table
 
 from railhopf.analysis.compare import BOTTOM, PERTURBATION, STEP, T_RECORD_S, T_SETTLE_S, TOP, compare
-from railhopf.analysis._common import VMAX_M_S, VMIN_M_S, resolve
-from railhopf.cli._common import checks_outputs, emit_json, interrupted_exit, progress_bar, reports_errors
+from railhopf.analysis._common import VMAX_M_S, VMIN_M_S, WORKERS, resolve
+from railhopf.cli._common import (checks_outputs, emit_json, interrupted_exit, progress_bar, reports_errors,
+                                  scheduler_option)
 from railhopf.errors import InputError
+from railhopf.executors import make_executor
 from railhopf.io import save_figure
 from railhopf.models.parameters import parse_assignments
 
@@ -42,11 +44,14 @@ def _split(text: str | None) -> list[str]:
               help="Also continue the periodic orbits from the Hopf point (railhopf continue) over the ramp's speeds.")
 @click.option("--plot", type=click.Path(dir_okay=False), default=None,
               help="Bar chart of the speeds (.png, .pdf or .svg).")
+@click.option("--workers", default=WORKERS, show_default=True,
+              help="Local worker processes, one row (set and contact) each at a time (1: in this process).")
+@scheduler_option
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document.")
 @reports_errors
 @checks_outputs(plots=("plot",))
 def compare_command(model, params, contacts, overrides, vmin, vmax, coordinate, top, bottom, step, t_settle,
-                    t_record, perturbation, no_ramp, continuation, plot, as_json) -> None:
+                    t_record, perturbation, no_ramp, continuation, plot, workers, scheduler, as_json) -> None:
     """Linear critical speed, hunting frequency, Hopf type and nonlinear critical speed per set and contact."""
     names, specs = _split(params), _split(contacts)
     if not names:
@@ -58,10 +63,12 @@ def compare_command(model, params, contacts, overrides, vmin, vmax, coordinate, 
         if changes:
             pset.check_overrides(plugin, changes)
         sets.append(pset.with_values(plugin, changes) if changes else pset)
-    with progress_bar(not as_json) as bar:
-        task = bar.add_task("compare", total=len(sets) * max(1, len(specs)))
+    rows = len(sets) * max(1, len(specs))
+    with make_executor(scheduler, min(workers, rows)) as ex, progress_bar(not as_json) as bar:
+        task = bar.add_task("compare", total=rows)
         c = compare(model, sets, specs or None, vmin, vmax, coordinate, top, bottom, step, t_settle, t_record,
-                    perturbation, ramp_down=not no_ramp, continuation=continuation, progress=lambda _label: bar.advance(task))
+                    perturbation, ramp_down=not no_ramp, continuation=continuation,
+                    progress=lambda _label: bar.advance(task), executor=ex)
     if plot:
         from railhopf.plotting import comparison_figure
 
@@ -99,4 +106,4 @@ def compare_command(model, params, contacts, overrides, vmin, vmax, coordinate, 
 
 def _exit_if_interrupted(c) -> None:
     if c.interrupted:
-        interrupted_exit(f"the table covers the first {len(c.rows)} rows only")
+        interrupted_exit(f"the table covers the {len(c.rows)} rows finished before the interruption only")

@@ -9,13 +9,14 @@ from rich.console import Console
 from rich.table import Table
 
 from railhopf.analysis._common import VMAX_M_S, VMIN_M_S, WORKERS
-from railhopf.analysis.quantities import INDEX_PREFIX, check_quantity
+from railhopf.analysis.quantities import INDEX_PREFIX, check_quantity, unit_of
 from railhopf.analysis.sensitivity import METHODS, sensitivity
 from railhopf.cli._common import (checks_outputs, emit_json, model_options, progress_bar, reports_errors,
                                   resolve_model, scheduler_option, track_run, track_run_options)
 from railhopf.errors import InputError
 from railhopf.executors import make_executor
-from railhopf.io import write_csv, write_json
+from railhopf.io import save_figure, write_csv, write_json
+from railhopf.store import STORE_NAME
 
 
 def _parse_bounds(items: tuple[str, ...]) -> dict[str, tuple[float, float]]:
@@ -53,24 +54,50 @@ def _parse_bounds(items: tuple[str, ...]) -> dict[str, tuple[float, float]]:
 @scheduler_option
 @click.option("--vmin", default=VMIN_M_S, show_default=True, help="Lowest speed [m/s].")
 @click.option("--vmax", default=VMAX_M_S, show_default=True, help="Highest speed [m/s].")
-@click.option("--out", type=click.Path(file_okay=False), default=None, help="Directory for indices.json and runs.csv.")
+@click.option("--chunk", type=int, default=None, metavar="N",
+              help="Runs per task (default: sized from the measured time per run); the results do not depend on it.")
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Directory for indices.json, runs.csv, indices.png and the result store results.sqlite (every "
+                   "finished run, written at once).")
+@click.option("--resume", is_flag=True,
+              help="Keep the finished runs of the store in --out (the same study) and compute only the missing ones.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document.")
 @reports_errors
-@checks_outputs(dirs={"out": ("indices.json", "runs.csv")})
+@checks_outputs(dirs={"out": ("indices.json", "runs.csv", "indices.png", STORE_NAME)})
 def sensitivity_command(model, params, overrides, method, vary, sigma, bounds, samples, quantity, run_speed, run_track,
-                        run_seed, run_band, run_distance, seed, workers, scheduler, vmin, vmax, out, as_json):
+                        run_seed, run_band, run_distance, seed, workers, scheduler, vmin, vmax, chunk, out, resume,
+                        as_json):
     """Sobol (first-order, total) or Morris indices of the critical speed, with bootstrap 95 % intervals."""
     quantity = check_quantity(quantity)
     plugin, pset = resolve_model(model, params, overrides)
     run = track_run(quantity, plugin, pset, run_speed, run_track, run_seed, run_band, run_distance)
     names = [v.strip() for v in vary.split(",") if v.strip()]
     b = _parse_bounds(bounds)
-    with make_executor(scheduler, workers) as ex, progress_bar(not as_json) as bar:
-        task = bar.add_task("model runs", total=samples * (len(names) + (2 if method == "sobol" else 1)))
-        result = sensitivity(plugin, pset, names, method, samples, sigma, b, quantity, seed, ex, vmin, vmax,
-                             progress=lambda n: bar.advance(task, n), track_run=run)
+    if resume and not out:
+        raise InputError("--resume needs --out (the directory of the result store)")
+    outdir = Path(out) if out else None
+    try:
+        with make_executor(scheduler, workers) as ex, progress_bar(not as_json) as bar:
+            task = bar.add_task("model runs", total=samples * (len(names) + (2 if method == "sobol" else 1)))
+            result = sensitivity(plugin, pset, names, method, samples, sigma, b, quantity, seed, ex, vmin, vmax,
+                                 progress=lambda n: bar.advance(task, n), track_run=run,
+                                 store=str(outdir) if outdir else None, resume=resume, batch=chunk)
+    except KeyboardInterrupt:
+        if outdir:
+            for name in ("indices.json", "runs.csv", "indices.png"):  # never beside another run's store
+                (outdir / name).unlink(missing_ok=True)
+            click.echo(f"every finished run is kept in {outdir / STORE_NAME}: run the same command with --resume "
+                       "to compute only the others", err=True)
+        raise
     doc = result.to_dict()
+    if outdir and result.store_counts and result.store_counts["from_store"]:
+        c = result.store_counts
+        click.echo(f"resumed: {c['from_store']} of {c['runs']} runs from {outdir / STORE_NAME}, {c['computed']} "
+                   "computed", err=True)
     if out:
+        from railhopf.plotting import sensitivity_figure
+
+        save_figure(sensitivity_figure(result, unit_of(quantity)), Path(out) / "indices.png")
         write_json(Path(out) / "indices.json", doc)
         column = {"linear": "critical_speed_m_s", "nonlinear": "nonlinear_critical_speed_m_s",
                   "hopf-type": "hopf_sign"}.get(quantity, quantity[len(INDEX_PREFIX):])
