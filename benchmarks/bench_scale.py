@@ -80,7 +80,10 @@ def scaling(engine: str, make1, make2) -> np.ndarray:
 
 
 def nonlinear() -> None:
-    """(d): the compute-bound study, once per pool size."""
+    """(d): the compute-bound study, once per pool size; one thread per worker, this process's
+    included (RAILHOPF_THREADS=1: the shooting Jacobian's threads would otherwise give the
+    one-worker run a second core)."""
+    os.environ["RAILHOPF_THREADS"] = "1"
     times, values = [], []
     for w in (1, 2):
         with local_executor(w) as ex:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -108,3 +110,48 @@ def test_an_index_quantity_is_the_response_analysis_index_at_that_speed():
         assert info["normalised"] == want["normalised"] or not np.isfinite(want["normalised"])
     mc = monte_carlo("car17", "vehicle1", ["Kpy", "Csy"], 6, 0.05, seed=1, quantity="index:wear_number", track_run=run)
     assert mc.to_dict()["unit"] == "N" and np.all(np.isfinite(mc.critical_speeds))
+
+
+def test_a_nonlinear_sweep_is_a_family_of_continuations_hunting_from_the_closed_form_speed(tmp_path):
+    """rigid-bogie S1002CN is supercritical for any linear yaw damping: the nonlinear critical speed
+    of every sweep value is its Hurwitz closed-form Vc. The same numbers on a pool of 2, and from
+    the result store on --resume."""
+    from railhopf.analysis.critical import sweep
+    from railhopf.executors import local_executor
+    from railhopf.models.rigid_bogie import hurwitz_critical_speed
+
+    plugin, pset = resolve("rigid-bogie", None)
+    values = [1.2e5, 1.8e5, 2.4e5]  # the CLI sweep cd1=1.2e5:2.4e5:3 below
+    sw = sweep(plugin, pset, "cd1", values, 40.0, 90.0, 2.0, quantity="nonlinear")
+    assert sw.quantity == "nonlinear" and sw.methods == ["continuation"] * 3 and not sw.messages
+    for v, vn, vc in zip(values, sw.critical_speeds, sw.linear_speeds):
+        exact = hurwitz_critical_speed({**pset.values, "cd1": v})
+        assert vn == pytest.approx(exact, rel=1e-6) and vc == pytest.approx(exact, rel=1e-5)
+    assert sw.critical_speeds[0] < sw.critical_speeds[1] < sw.critical_speeds[2]  # more damping, faster
+    with local_executor(2) as ex:
+        pooled = sweep(plugin, pset, "cd1", values, 40.0, 90.0, 2.0, quantity="nonlinear", executor=ex)
+    np.testing.assert_array_equal(pooled.critical_speeds, sw.critical_speeds)
+    args = ["critical", "--model", "rigid-bogie", "--sweep", "cd1=1.2e5:2.4e5:3", "--quantity", "nonlinear",
+            "--vmin", "40", "--vmax", "90", "--scan-step", "2", "--out", str(tmp_path)]
+    first = CliRunner().invoke(main, args)
+    assert first.exit_code == 0, first.output
+    for name in ("sweep.csv", "sweep.json", "sweep.png", "results.sqlite"):
+        assert (tmp_path / name).stat().st_size > 0
+    again = CliRunner().invoke(main, args + ["--resume", "--json"])
+    assert again.exit_code == 0 and "resumed: 3 of 3 values" in again.output, again.output
+    doc = json.loads(again.output[again.output.index("{"):])
+    assert [row[1] for row in doc["sweep"]] == [float(x) for x in sw.critical_speeds]
+
+
+@pytest.mark.parametrize("args, text", [
+    (["--sweep", "cd1=1e5:2e5:3", "--out", "X"], "a result store (--out, --resume) is for nonlinear sweeps"),
+    (["--quantity", "nonlinear"], "--quantity, --out and --resume are options of --sweep"),
+    (["--sweep", "cd1=1e5:2e5:3", "--quantity", "nonlinear", "--resume"], "--resume needs --out"),
+])
+def test_sweep_options_out_of_place_are_one_line(args, text, tmp_path):
+    args = [str(tmp_path / a) if a == "X" else a for a in args]
+    result = CliRunner().invoke(main, ["critical", "--model", "rigid-bogie", *args])
+    assert result.exit_code == 1, result.output
+    lines = [line for line in result.output.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("Error: ") and text in lines[0], result.output
+    assert not (tmp_path / "X").exists()

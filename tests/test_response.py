@@ -59,7 +59,8 @@ def test_irregular_track_writes_table_figures_and_history(tmp_path):
     r = _run(["--model", "car17v", "--params", "vehicle1", "--speeds", "40,60", "--distance", "200",
               "--out", str(out), "--plot", str(plots), "--history-speed", "60", "--vn", "351.3"])
     assert r.exit_code == 0, r.output
-    assert sorted(p.name for p in out.iterdir()) == ["history.csv", "response.csv", "response.json"]
+    assert sorted(p.name for p in out.iterdir() if not p.name.startswith(".")) == [
+        "history.csv", "response.csv", "response.json", "results.sqlite"]  # and the store's lock file
     assert sorted(p.name for p in plots.iterdir()) == sorted(f"{n}.png" for n in INDEX_NAMES)
     doc = json.loads((out / "response.json").read_text())
     rows = doc["results"][0]["speeds"]
@@ -130,3 +131,24 @@ def test_interruption_keeps_the_finished_speeds():
     assert r.interrupted and r.status == "interrupted"
     assert [s.status for s in r.speeds] == ["ok", "not_run", "not_run"]
     assert np.isfinite(r.speeds[0].indices["sperling_vertical"]["value"])
+
+
+def test_an_interrupted_study_resumes_from_its_store_with_the_uninterrupted_indices(tmp_path):
+    """Ctrl-C after the first speed keeps it in the result store; --resume runs only the two others
+    and gives every index of an uninterrupted run; another distance is another study (refused)."""
+    from railhopf.analysis.response import responses
+    from railhopf.errors import InputError
+
+    kw = dict(speeds=[40.0, 60.0, 80.0], distance=150.0, linear_critical=False)
+    full = response("car17v", "vehicle1", **kw)
+
+    def stop(_n):
+        raise KeyboardInterrupt
+
+    (cut,) = responses(["vehicle1"], "car17v", progress=stop, store=str(tmp_path), **kw)
+    assert cut.interrupted and cut.from_store == 0 and [s.status for s in cut.speeds] == ["ok", "not_run", "not_run"]
+    (resumed,) = responses(["vehicle1"], "car17v", store=str(tmp_path), resume=True, **kw)
+    assert resumed.from_store == 1 and not resumed.interrupted
+    assert json.dumps([s.indices for s in resumed.speeds]) == json.dumps([s.indices for s in full.speeds])
+    with pytest.raises(InputError, match="distance: store 150.0, this run 200.0"):
+        responses(["vehicle1"], "car17v", store=str(tmp_path), resume=True, **{**kw, "distance": 200.0})

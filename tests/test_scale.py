@@ -207,6 +207,7 @@ def test_a_ramp_on_a_local_cluster_gives_the_serial_and_the_pools_results():
             np.testing.assert_array_equal(a.state, b.state)
 
 
+@pytest.mark.slow  # 4 s: three engines
 def test_compare_on_a_pool_and_a_local_cluster_gives_the_serial_rows():
     """One task per parameter set and contact source (Hopf point, type, continuation, down ramp):
     the same rows, in the same order, on every engine; the rows' values are checked against closed

@@ -69,12 +69,18 @@ def root_locus_figure(locus: RootLocus, crit: CriticalSpeed | None = None, title
 
 
 def sweep_figure(sw: Sweep, nominal: float | None = None, title: str = ""):
-    """Critical speed against the swept parameter."""
+    """Critical speed against the swept parameter; a nonlinear sweep draws the nonlinear critical
+    speed (the lowest speed with a periodic orbit) beside the linear one."""
     fig, ax = new_figure(figsize=(6, 4))
-    ax.plot(sw.values, sw.critical_speeds, "-", color="C0")
+    if sw.quantity == "nonlinear":
+        ax.plot(sw.values, sw.linear_speeds, "-", color="C0", label="linear (Hopf point)")
+        ax.plot(sw.values, sw.critical_speeds, "o-", color="C3", ms=3, label="nonlinear (lowest periodic orbit)")
+    else:
+        ax.plot(sw.values, sw.critical_speeds, "-", color="C0")
     if nominal is not None:
         ax.axvline(nominal, color="k", ls=":", lw=1, label="nominal")
-        ax.legend()
+    if nominal is not None or sw.quantity == "nonlinear":
+        ax.legend(fontsize=8)
     ax.set_xlabel(f"{sw.parameter} [{sw.unit}]")
     ax.set_ylabel("critical speed [m/s]")
     ax.set_title(title)

@@ -166,7 +166,13 @@ class Sweep:
     """Critical speed against one parameter.
 
     values : ndarray, shape (m,), the parameter [its unit]
-    critical_speeds : ndarray, shape (m,)  [m/s]; NaN where no crossing was found (see messages)
+    critical_speeds : ndarray, shape (m,)  [m/s]; NaN where none was found (see messages).
+        quantity "linear": the linear critical speed; "nonlinear": the lowest speed with a periodic
+        orbit on the branch continued from the Hopf point (the nonlinear critical speed)
+    frequencies_hz : hunting frequency at the Hopf point [Hz] (linear; NaN for nonlinear sweeps)
+    linear_speeds : the linear critical speed beside a nonlinear one [m/s] (nonlinear sweeps)
+    methods : how each nonlinear value was found ("continuation", "ramp", ...; nonlinear sweeps)
+    store : with a result store: runs, from_store, computed
     """
 
     parameter: str
@@ -176,14 +182,24 @@ class Sweep:
     frequencies_hz: np.ndarray
     messages: list[str] = field(default_factory=list)
     interrupted: bool = False  # stopped by Ctrl-C/SIGTERM: the values finished before it
+    quantity: str = "linear"
+    linear_speeds: np.ndarray | None = None
+    methods: list[str] | None = None
+    store: dict[str, int] | None = None
 
     def to_dict(self) -> dict:
-        return {
-            "parameter": self.parameter,
-            "unit": self.unit,
-            "sweep": [[float(v), None if np.isnan(s) else float(s)] for v, s in zip(self.values, self.critical_speeds)],
-            "interrupted": self.interrupted,
-        }
+        f = lambda x: None if np.isnan(x) else float(x)  # noqa: E731
+        doc = {"parameter": self.parameter, "unit": self.unit, "quantity": self.quantity,
+               "sweep": [[float(v), f(s)] for v, s in zip(self.values, self.critical_speeds)],
+               "interrupted": self.interrupted}
+        if self.quantity == "nonlinear":
+            doc["columns"] = [f"{self.parameter} [{self.unit}]", "nonlinear critical speed [m/s]",
+                              "linear critical speed [m/s]", "method"]
+            doc["sweep"] = [[float(v), f(s), f(lin), m] for v, s, lin, m in
+                            zip(self.values, self.critical_speeds, self.linear_speeds, self.methods)]
+        if self.store is not None:
+            doc["store"] = dict(self.store)
+        return doc
 
 
 def parse_sweep(text: str) -> tuple[str, np.ndarray]:
@@ -214,13 +230,22 @@ def sweep(
     tol: float = SPEED_TOL_M_S,
     progress=None,
     executor: Executor | None = None,
+    quantity: str = "linear",
+    store: str | None = None,
+    resume: bool = False,
+    sample_cpu_s: float | None = None,
 ) -> Sweep:
-    """Critical speed with parameter ``key`` set to each of ``values`` (others as in ``params``).
+    """Critical speed with parameter ``key`` set to each of ``values`` (others as in ``params``):
+    ``quantity`` "linear" (the Hopf point) or "nonlinear" (a family of continuations: for each value
+    the branch of periodic orbits is continued from its Hopf point and the lowest speed with an orbit
+    taken, else a down ramp's; :func:`railhopf.analysis.quantities.sample`, at most
+    ``sample_cpu_s`` CPU seconds each, beyond: "undetermined").
 
     ``progress``, if given, is called with no arguments after each value. On Ctrl-C the finished
     values are kept (those before the first unfinished one) and the result is marked
     ``interrupted``. ``executor`` (:mod:`railhopf.executors`) runs the values in batches; the
-    numbers do not depend on it.
+    numbers do not depend on it. ``store`` (a directory, nonlinear sweeps): every finished value
+    is written at once to its result store; ``resume`` computes only the values missing from it.
     """
     check_speed_range(vmin, vmax)
     plugin, pset = resolve(model, params)
@@ -230,6 +255,14 @@ def sweep(
     values = np.asarray(values, dtype=float)
     for v in values:
         pset.with_values(plugin, {key: v})  # validates every value before any work
+    if quantity == "nonlinear":
+        return _nonlinear_sweep(plugin, pset, key, units[key], values, vmin, vmax, scan_step, tol, progress, executor,
+                                store, resume, sample_cpu_s)
+    if quantity != "linear":
+        raise InputError(f"unknown sweep quantity '{quantity}' (linear, nonlinear)")
+    if store is not None or resume:
+        raise InputError("a result store (--out, --resume) is for nonlinear sweeps (--quantity nonlinear); "
+                         "a linear sweep takes seconds: use --json")
     speeds = np.full(values.shape, np.nan)
     freqs = np.full(values.shape, np.nan)
     found: dict[int, str] = {}
@@ -247,6 +280,36 @@ def sweep(
         return Sweep(key, units[key], values[:done], speeds[:done], freqs[:done],
                      [found[i] for i in range(done) if found[i]], True)
     return Sweep(key, units[key], values, speeds, freqs, [found[i] for i in range(values.size) if found[i]])
+
+
+def _nonlinear_sweep(plugin, pset, key, unit, values, vmin, vmax, scan_step, tol, progress, executor, store, resume,
+                     sample_cpu_s) -> Sweep:
+    """:func:`sweep` of the nonlinear critical speed: one continuation per value, through
+    :func:`railhopf.analysis.montecarlo.run_samples` (batches, the result store)."""
+    from railhopf.analysis.montecarlo import run_samples
+    from railhopf.analysis.quantities import SAMPLE_CPU_S
+
+    cpu = SAMPLE_CPU_S if sample_cpu_s is None else float(sample_cpu_s)
+    if not (cpu > 0 and np.isfinite(cpu)):
+        raise InputError(f"--sample-cpu {cpu:g} must be a positive number of seconds")
+    settings = {"vmin": vmin, "vmax": vmax, "scan_step": scan_step, "tol": tol, "cpu_s": cpu}
+    shared = ("nonlinear", plugin.name, pset.values, pset.contact, [key], settings, pset)
+    study = {"study": "sweep", "quantity": "nonlinear", "model": plugin.name, "parameter_set": pset.name,
+             "values": pset.values, "contact": pset.contact, "parameter": key, "sweep": values, "vmin_m_s": vmin,
+             "vmax_m_s": vmax, "scan_step_m_s": scan_step, "tol_m_s": tol, "sample_cpu_s": cpu}
+    results, from_store, interrupted = run_samples(
+        shared, values[:, None], executor or SerialExecutor(), store, study, resume,
+        progress=None if progress is None else (lambda n: [progress() for _ in range(n)]))
+    done = 0
+    while done in results:
+        done += 1
+    r = [results[i] for i in range(done)]
+    nan = np.full(done, np.nan)
+    return Sweep(key, unit, values[:done], np.array([x[0] for x in r]), nan,
+                 [f"{key} = {values[i]:g}: {x[1]}" for i, x in enumerate(r) if x[1]], interrupted, "nonlinear",
+                 np.array([x[3].get("linear_m_s", np.nan) for x in r]), [x[3].get("method", "") for x in r],
+                 {"runs": int(values.size), "from_store": from_store, "computed": len(results) - from_store}
+                 if store is not None else None)
 
 
 def _sweep_point(item: tuple) -> tuple[float, float, str]:

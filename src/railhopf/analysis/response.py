@@ -27,11 +27,13 @@ from railhopf import _core
 from railhopf.analysis._common import build, resolve
 from railhopf.errors import InputError
 from railhopf.executors import Executor, SerialExecutor, unordered
+from railhopf.io import signals_deferred
+from railhopf.store import ResultStore, task_key
 from railhopf.track import COMPONENTS, DEFAULT_WAVELENGTHS, Track, synthesize
 from railhopf.track.spectra import GermanSpectrum, get_spectrum
 
 __all__ = ["track_input", "input_matrices", "linear_response_rms", "ResponseResult", "SpeedResponse", "response",
-           "INDEX_NAMES", "SETTLE_M", "SAMPLE_DT_S", "index_row", "run_speed"]
+           "INDEX_NAMES", "SETTLE_M", "SAMPLE_DT_S", "index_row", "run_speed", "responses"]
 
 #: Distance run before the indices are evaluated (transient of the initial state) [m].
 SETTLE_M = 100.0
@@ -157,13 +159,17 @@ class ResponseResult:
     interrupted: bool = False
     status: str = "ok"
     histories: dict | None = None
+    from_store: int | None = None  # with a result store: the speeds taken from it
 
     def to_dict(self) -> dict:
-        return {"model": self.model, "parameter_set": self.parameter_set, "contact": self.contact,
-                "track": self.track, "distance_m": self.distance_m, "status": self.status,
-                "interrupted": self.interrupted, "linear_critical_speed_m_s": self.linear_critical_speed_m_s,
-                "nonlinear_critical_speed_m_s": self.nonlinear_critical_speed_m_s,
-                "speeds": [s.to_dict() for s in self.speeds]}
+        doc = {"model": self.model, "parameter_set": self.parameter_set, "contact": self.contact,
+               "track": self.track, "distance_m": self.distance_m, "status": self.status,
+               "interrupted": self.interrupted, "linear_critical_speed_m_s": self.linear_critical_speed_m_s,
+               "nonlinear_critical_speed_m_s": self.nonlinear_critical_speed_m_s,
+               "speeds": [s.to_dict() for s in self.speeds]}
+        if self.from_store is not None:
+            doc["from_store"] = self.from_store
+        return doc
 
     def values(self, name: str, key: str = "value") -> np.ndarray:
         """One index's ``value`` (or ``normalised``) at each speed, NaN where undetermined."""
@@ -283,11 +289,38 @@ def response(model: str, params: Any = None, contact: str | None = None, *, trac
              distance: float = 2000.0, settle: float = SETTLE_M, dt: float = SAMPLE_DT_S,
              executor: Executor | None = None, progress: Callable[[int], None] | None = None,
              history_speed: float | None = None, overrides: Mapping[str, float] | None = None,
-             linear_critical: bool = True, nonlinear_critical_speed: float | None = None) -> ResponseResult:
+             linear_critical: bool = True, nonlinear_critical_speed: float | None = None,
+             store: ResultStore | None = None) -> ResponseResult:
     """Every index of :mod:`railhopf.indices` against speed (module docstring). ``track``: a track
     (measured or synthesised) long enough for ``settle + distance`` m plus the vehicle; by default
     one synthesised from ``spectrum``, ``seed`` and ``wavelengths`` [m]. ``history_speed``: keep that speed's time
-    histories in ``histories``. Ctrl-C keeps the finished speeds (``interrupted``)."""
+    histories in ``histories``. Ctrl-C keeps the finished speeds (``interrupted``). ``store`` (an
+    open :class:`~railhopf.store.ResultStore`): each finished speed is written to it at once, keyed
+    by a hash of its inputs (model, values, contact source, track, speed, distance), and a speed
+    already there is taken from it (``from_store`` counts them), except the ``history_speed``'s."""
+    prep = _prepare(model, params, contact, track, spectrum, seed, wavelengths, speeds, distance, settle, dt,
+                    history_speed, overrides, linear_critical)
+    return _run(prep, executor, progress, nonlinear_critical_speed, store)
+
+
+@dataclass
+class _Prepared:
+    """A checked response run: its model, set, contact source, speeds [m/s], track and tasks."""
+
+    plugin: Any
+    pset: Any
+    contact: str | None
+    speeds: list[float]
+    distance: float
+    track: Track
+    columns: list
+    tasks: list[tuple]
+    vc: float
+
+
+def _prepare(model, params, contact, track, spectrum, seed, wavelengths, speeds, distance, settle, dt, history_speed,
+             overrides, linear_critical) -> _Prepared:
+    """Check the inputs of :func:`response` (one-line errors) and make its tasks, one per speed."""
     plugin, pset = resolve(model, params)
     values = {**pset.values, **(overrides or {})}
     contact = contact or pset.contact
@@ -320,12 +353,32 @@ def response(model: str, params: Any = None, contact: str | None = None, *, trac
         vc = r.speed if r.status == "found" else float("nan")
     tasks = [(plugin.name, values, contact, columns, float(track.distance[0]), step, v, distance, settle, dt,
               history_speed is not None and abs(v - history_speed) < 1e-9) for v in speeds]
+    return _Prepared(plugin, pset, contact, speeds, distance, track, columns, tasks, vc)
+
+
+def _run(prep: _Prepared, executor: Executor | None, progress: Callable[[int], None] | None,
+         nonlinear_critical_speed: float | None, store: ResultStore | None) -> ResponseResult:
+    """Run the tasks of ``prep`` (the store's finished ones taken from it) into a :class:`ResponseResult`."""
+    plugin, pset, contact, speeds, tasks = prep.plugin, prep.pset, prep.contact, prep.speeds, prep.tasks
     executor = executor or SerialExecutor()
     done: dict[int, dict] = {}
+    keys: list[str] = []
+    if store is not None:
+        track_key = task_key(prep.columns)
+        keys = [task_key([t[0], t[1], t[2], track_key, *t[4:10]]) for t in tasks]
+        stored = store.finished()
+        done = {k: stored[key] for k, key in enumerate(keys) if key in stored and not tasks[k][-1]}
+        if done and progress is not None:
+            progress(len(done))
+    from_store = len(done) if store is not None else None
+    todo = [k for k in range(len(tasks)) if k not in done]
     interrupted = False
     try:
-        for k, res in unordered(executor, run_speed, tasks):
-            done[k] = res
+        for j, res in unordered(executor, run_speed, [tasks[k] for k in todo]):
+            with signals_deferred():  # recorded and saved whole, or not at all
+                done[todo[j]] = res
+                if store is not None:
+                    store.put(keys[todo[j]], todo[j], {k: v for k, v in res.items() if k != "history"})
             if progress is not None:
                 progress(1)
     except KeyboardInterrupt:
@@ -339,8 +392,41 @@ def response(model: str, params: Any = None, contact: str | None = None, *, trac
         if "history" in d:
             histories = {"speed_m_s": v, **d["history"]}
         rows.append(SpeedResponse(v, d["status"], d["message"], d["indices"], d["wall_s"], d["simulated_s"]))
-    meta = {k: v for k, v in track.meta.items()}
+    meta = {k: v for k, v in prep.track.meta.items()}
     status = "interrupted" if interrupted else ("ok" if any(r.status == "ok" for r in rows) else "failed")
-    return ResponseResult(plugin.name, pset.name, contact, meta, distance, rows, vc,
+    return ResponseResult(plugin.name, pset.name, contact, meta, prep.distance, rows, prep.vc,
                           float("nan") if nonlinear_critical_speed is None else float(nonlinear_critical_speed),
-                          interrupted, status, histories)
+                          interrupted, status, histories, from_store)
+
+
+def responses(params: Sequence[Any], model: str, *, track: Track | None = None, spectrum: str = "german-high",
+              seed: int = 1, wavelengths: tuple[float, float] = DEFAULT_WAVELENGTHS, speeds: Sequence[float] = (50.0,),
+              distance: float = 2000.0, settle: float = SETTLE_M, dt: float = SAMPLE_DT_S,
+              executor: Executor | None = None, progress: Callable[[int], None] | None = None,
+              history_speed: float | None = None, overrides: Mapping[str, float] | None = None,
+              linear_critical: bool = True, nonlinear_critical_speed: float | None = None,
+              store: str | None = None, resume: bool = False) -> list[ResponseResult]:
+    """:func:`response` of each parameter set in ``params`` (with its own contact source) on one
+    track, until one is interrupted; every combination is checked before any work. ``store`` (a
+    directory): the study's result store (:class:`~railhopf.store.ResultStore`), every finished speed
+    written at once; ``resume`` runs only the speeds missing from the store of the same study
+    (another study's is refused, naming the difference). Other arguments as :func:`response`."""
+    sets = [resolve(model, p)[1] for p in params]
+    preps = [_prepare(model, ps, ps.contact, track, spectrum, seed, wavelengths, speeds, distance, settle, dt,
+                      history_speed, overrides, linear_critical) for ps in sets]
+    track_id = task_key([track.distance, *(track.component(c) for c in COMPONENTS)]) if track is not None else spectrum
+    study = {"study": "response", "model": model, "variants": [[ps.name, ps.values, ps.contact] for ps in sets],
+             "track": track_id, "seed": seed if track is None else None, "wavelengths_m": list(wavelengths),
+             "speeds_m_s": [float(v) for v in speeds], "distance": distance, "settle_m": settle, "dt_s": dt,
+             "overrides": dict(overrides or {})}
+    db = ResultStore(store, study, resume) if store is not None else None
+    results = []
+    try:
+        for prep in preps:
+            results.append(_run(prep, executor, progress, nonlinear_critical_speed, db))
+            if results[-1].interrupted:
+                break
+    finally:
+        if db is not None:
+            db.close()
+    return results

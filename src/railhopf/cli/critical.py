@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import click
 import numpy as np
 from rich.console import Console
@@ -12,8 +14,11 @@ from railhopf.analysis.critical import critical_speed, modes, parse_sweep, root_
 from railhopf.cli._common import (MAX_POINTS, check_count, checks_outputs, emit_json, interrupted_exit, model_options,
                                   progress_bar, quantity_table, reports_errors, resolve_model, scheduler_option,
                                   workers_option, yes_option)
+from railhopf.analysis.quantities import SAMPLE_CPU_S
+from railhopf.errors import InputError
 from railhopf.executors import make_executor
-from railhopf.io import save_figure
+from railhopf.io import save_figure, write_csv, write_json
+from railhopf.store import STORE_NAME
 
 
 @click.command()
@@ -23,6 +28,18 @@ from railhopf.io import save_figure
 @click.option("--scan-step", default=SCAN_STEP_M_S, show_default=True, help="Scan step before refinement [m/s].")
 @click.option("--sweep", "sweep_spec", default=None, metavar="KEY=START:STOP:COUNT",
               help="Critical speed against one parameter.")
+@click.option("--quantity", type=click.Choice(["linear", "nonlinear"]), default="linear", show_default=True,
+              help="Of --sweep: the linear critical speed, or the nonlinear one (a continuation of the periodic "
+                   "orbits from each value's Hopf point, else a down ramp; the method recorded).")
+@click.option("--sample-cpu", "sample_cpu", default=SAMPLE_CPU_S, show_default=True, metavar="S",
+              help="Nonlinear --sweep: CPU seconds a value's continuation, then its down ramp, may take (beyond: "
+                   "undetermined).")
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Nonlinear --sweep: directory for sweep.csv, sweep.json, sweep.png and the result store "
+                   "results.sqlite (every finished value, written at once).")
+@click.option("--resume", is_flag=True,
+              help="Nonlinear --sweep: keep the finished values of the store in --out (the same study) and compute "
+                   "only the missing ones.")
 @click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
               help="Plot (.png, .pdf or .svg): root locus (or the sweep).")
 @click.option("--modes", "show_modes", is_flag=True,
@@ -34,11 +51,15 @@ from railhopf.io import save_figure
 @yes_option
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document.")
 @reports_errors
-@checks_outputs(plots=("plot",))
-def critical(model, params, overrides, vmin, vmax, scan_step, sweep_spec, plot, show_modes, speed, count, workers,
-             scheduler, yes, as_json) -> None:
+@checks_outputs(plots=("plot",), dirs={"out": ("sweep.csv", "sweep.json", "sweep.png", STORE_NAME)})
+def critical(model, params, overrides, vmin, vmax, scan_step, sweep_spec, quantity, sample_cpu, out, resume, plot,
+             show_modes, speed, count, workers, scheduler, yes, as_json) -> None:
     """Lowest speed at which the linearised system becomes unstable (linear Hopf point)."""
     plugin, pset = resolve_model(model, params, overrides)
+    if (quantity != "linear" or out or resume) and not sweep_spec:
+        raise InputError("--quantity, --out and --resume are options of --sweep")
+    if resume and not out:
+        raise InputError("--resume needs --out (the directory of the result store)")
     if show_modes:
         ms = modes(plugin, pset, speed, count, vmin, vmax)
         if as_json:
@@ -57,23 +78,45 @@ def critical(model, params, overrides, vmin, vmax, scan_step, sweep_spec, plot, 
         check_count(len(values), MAX_POINTS, f"--sweep {key} values", yes)
         with make_executor(scheduler, workers) as ex, progress_bar(not as_json) as bar:
             task = bar.add_task(f"sweep {key}", total=len(values))
-            sw = sweep(plugin, pset, key, values, vmin, vmax, scan_step, progress=lambda: bar.advance(task), executor=ex)
-        if plot and sw.values.size:
-            from railhopf.plotting import sweep_figure
+            sw = sweep(plugin, pset, key, values, vmin, vmax, scan_step, progress=lambda: bar.advance(task), executor=ex,
+                       quantity=quantity, store=out, resume=resume, sample_cpu_s=sample_cpu)
+        if sw.store and sw.store["from_store"]:
+            click.echo(f"resumed: {sw.store['from_store']} of {sw.store['runs']} values from {Path(out) / STORE_NAME}, "
+                       f"{sw.store['computed']} computed", err=True)
+        from railhopf.plotting import sweep_figure
 
-            save_figure(sweep_figure(sw, pset.values[key], f"{plugin.name} ({pset.name})"), plot)
+        title = f"{plugin.name} ({pset.name})"
+        if plot and sw.values.size:
+            save_figure(sweep_figure(sw, pset.values[key], title), plot)
+        if out:
+            doc = {"model": plugin.name, "parameter_set": pset.name, **sw.to_dict(), "messages": sw.messages}
+            write_csv(Path(out) / "sweep.csv", doc["columns"], doc["sweep"],
+                      comments=[f"railhopf critical --sweep: model {plugin.name}, set {pset.name}, nonlinear"],
+                      footer=["interrupted: the values finished before the interruption"] if sw.interrupted else [])
+            write_json(Path(out) / "sweep.json", doc)
+            if sw.values.size:
+                save_figure(sweep_figure(sw, pset.values[key], title), Path(out) / "sweep.png")
         if as_json:
             emit_json({"model": plugin.name, "parameter_set": pset.name, **sw.to_dict(), "messages": sw.messages})
             if sw.interrupted:
                 interrupted_exit(f"the sweep covers the first {sw.values.size} values only")
             return
-        table = Table(title=f"{plugin.name} ({pset.name}): critical speed against {key}")
+        table = Table(title=f"{plugin.name} ({pset.name}): {quantity} critical speed against {key}")
         table.add_column(f"{key} [{sw.unit}]", justify="right")
-        table.add_column("Vc [m/s]", justify="right")
-        table.add_column("f [Hz]", justify="right")
-        for v, s, fz in zip(sw.values, sw.critical_speeds, sw.frequencies_hz):
-            table.add_row(f"{v:.6g}", "-" if np.isnan(s) else f"{s:.2f}", "-" if np.isnan(fz) else f"{fz:.3f}")
+        fmt = lambda x, f: "-" if np.isnan(x) else format(x, f)  # noqa: E731
+        if quantity == "nonlinear":
+            for col in ("Vn [m/s]", "Vc [m/s]", "method"):
+                table.add_column(col, justify="right")
+            for v, s, lin, m in zip(sw.values, sw.critical_speeds, sw.linear_speeds, sw.methods):
+                table.add_row(f"{v:.6g}", fmt(s, ".2f"), fmt(lin, ".2f"), m)
+        else:
+            table.add_column("Vc [m/s]", justify="right")
+            table.add_column("f [Hz]", justify="right")
+            for v, s, fz in zip(sw.values, sw.critical_speeds, sw.frequencies_hz):
+                table.add_row(f"{v:.6g}", fmt(s, ".2f"), fmt(fz, ".3f"))
         Console().print(table)
+        for m in sw.messages if quantity == "nonlinear" else ():
+            click.echo(m, err=True)
         if sw.interrupted:
             interrupted_exit(f"the sweep covers the first {sw.values.size} values only")
         return
