@@ -155,3 +155,24 @@ def test_sweep_options_out_of_place_are_one_line(args, text, tmp_path):
     lines = [line for line in result.output.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("Error: ") and text in lines[0], result.output
     assert not (tmp_path / "X").exists()
+
+
+@pytest.mark.slow  # 35 s: a continuation and a down ramp of 60 speeds
+def test_a_stiffer_cooperrider_hunts_below_its_linear_critical_speed_as_the_down_ramp_shows():
+    """cooperrider with Kpx = 1.3e7 N/m: supercritical Hopf point at 86.53 m/s, but the large
+    flange-contact cycle folds at 84.53 m/s. The nonlinear sweep's value lies inside the bracket of
+    a 0.1 m/s down ramp started on the large cycle (a second method: time integration)."""
+    from railhopf.analysis import ramp
+    from railhopf.analysis.critical import sweep
+
+    plugin, pset = resolve("cooperrider", None)
+    sw = sweep(plugin, pset, "Kpx", [1.3e7], 40.0, 150.0, quantity="nonlinear")
+    vn, vc = float(sw.critical_speeds[0]), float(sw.linear_speeds[0])
+    assert vc == pytest.approx(86.53, abs=0.01) and sw.methods == ["continuation"]
+    stiff = pset.with_values(plugin, {"Kpx": 1.3e7})
+    r = ramp(plugin, stiff, 84.0, 90.0, 0.1, direction="down", perturbation=5e-3, workers=1)
+    d = r.down
+    periodic = d.speeds[d.state == "periodic"]
+    kept, lost = float(periodic.min()), float(d.speeds[d.speeds < periodic.min()].max())
+    assert d.state[d.speeds == lost][0] == "stationary" and d.amplitude_m[d.speeds == kept][0] > 4e-3
+    assert lost <= vn <= kept and kept - lost < 0.11  # 84.5 and 84.6 m/s

@@ -35,6 +35,9 @@ CONNECT_TIMEOUT_S = 3.0
 #: Least duration [s] of a batched task (from the measured time per item): the per-task overhead,
 #: at most 5 ms on a Dask LocalCluster (benchmarks/bench_scale.py), is then under 3 % of it.
 TASK_S = 0.2
+#: Studies of at most this many items per worker run one item per task (a sweep or a comparison of
+#: a few long items: no measurement round, and no worker left with two items while another idles).
+FEW_ITEMS_PER_WORKER = 4
 #: Worker processes run one thread each: BLAS/OpenMP pools and the kernel's shooting-Jacobian
 #: threads (``RAILHOPF_THREADS``, analysis/periodic.py) in two workers on two cores would fight for
 #: them. Local pools inherit these; a LocalCluster's nannies get them as ``env``; on a remote Dask
@@ -196,7 +199,8 @@ def batched(executor: Any, fn: Callable[[Any], Any], items: list[Any], batch: in
             ) -> Iterator[list[tuple[int, Any]]]:
     """Run ``fn`` on every item through ``executor``, several items per task; yield, as each task
     finishes, the ``(index, result)`` of its items. ``batch`` items per task; None: sized from the
-    measured time per item, with one round trip to the workers where the items are short. A first
+    measured time per item, with one round trip to the workers where the items are short. A study
+    of at most FEW_ITEMS_PER_WORKER items per worker is one task per item. Otherwise a first
     round of two items on each worker is submitted at once, while this process runs the first item
     itself. If that item is short (under TASK_S / 4), this process also times the second (the first
     paid for the imports and model caches) and submits all the others at once in tasks of
@@ -204,7 +208,7 @@ def batched(executor: Any, fn: Callable[[Any], Any], items: list[Any], batch: in
     as one returns (while the rest of the first round runs, so no worker waits). The results do not
     depend on the grouping, nor on where an item runs."""
     items = list(items)
-    n, workers = len(items), workers_of(executor)
+    n = len(items)
     submitted: list[Any] = []
 
     def run(groups: list[list[int]]) -> Iterator[tuple[list[int], list[tuple[float, Any]]]]:
@@ -234,7 +238,8 @@ def _sized(items: list[Any], fn: Callable[[Any], Any], executor: Any, run: Calla
            ) -> Iterator[tuple[list[int], list[tuple[float, Any]]]]:
     """The tasks of :func:`batched` without ``batch``: (item indices, [(seconds, result)]) as they finish."""
     n, workers = len(items), workers_of(executor)
-    if n == 0:
+    if n <= FEW_ITEMS_PER_WORKER * workers:  # few items: one task each, all at once (the workers balance them)
+        yield from run([[i] for i in range(n)])
         return
     serial = isinstance(executor, SerialExecutor)
     first = min(n, 2 if serial else 2 + 2 * workers)

@@ -197,22 +197,19 @@ def _compare_task(item: tuple) -> tuple[ComparisonRow, bool]:
     its ramp or continuation was interrupted."""
     model_ref, ps, options = item
     plugin = get_model(model_ref) if isinstance(model_ref, str) else model_ref
-    rows: list[ComparisonRow] = []
-    interrupted = _compare_row(rows, plugin, ps, *options)
-    return rows[0], interrupted
+    return _compare_row(plugin, ps, *options)
 
 
-def _compare_row(rows: list[ComparisonRow], plugin: ModelPlugin, ps: ParameterSet, vmin, vmax, coordinate, top,
-                 bottom, step, t_settle, t_record, perturbation, max_amplitude, ramp_down, continuation) -> bool:
-    """Append the row of one parameter set and contact source to ``rows``; True if its ramp or
-    continuation was interrupted."""
+def _compare_row(plugin: ModelPlugin, ps: ParameterSet, vmin, vmax, coordinate, top, bottom, step, t_settle, t_record,
+                 perturbation, max_amplitude, ramp_down, continuation) -> tuple[ComparisonRow, bool]:
+    """The row of one parameter set and contact source, and whether its ramp or continuation was
+    interrupted."""
     row = ComparisonRow(ps.name, ps.contact)
-    rows.append(row)
     try:
         nf = normal_form(plugin, ps, vmin, vmax)
     except AnalysisError as exc:
         row.messages.append(str(exc))
-        return False
+        return row, False
     row.critical_speed_m_s, row.frequency_hz = nf.critical_speed_m_s, nf.frequency_hz
     row.bifurcation, row.smooth = nf.bifurcation, nf.smooth
     row.bifurcation_method, row.undetermined_reason = nf.bifurcation_method, nf.undetermined_reason
@@ -226,7 +223,7 @@ def _compare_row(rows: list[ComparisonRow], plugin: ModelPlugin, ps: ParameterSe
         interrupted = _ramp_row(row, plugin, ps, nf, coordinate, top, bottom, step, t_settle, t_record, perturbation,
                                 max_amplitude)
     _disagreements(row, step * nf.critical_speed_m_s)
-    return interrupted
+    return row, interrupted
 
 
 def _continue_row(row: ComparisonRow, plugin, ps, nf, coordinate, top, bottom, max_amplitude) -> bool:

@@ -83,10 +83,10 @@ def critical(model, params, overrides, vmin, vmax, scan_step, sweep_spec, quanti
         if sw.store and sw.store["from_store"]:
             click.echo(f"resumed: {sw.store['from_store']} of {sw.store['runs']} values from {Path(out) / STORE_NAME}, "
                        f"{sw.store['computed']} computed", err=True)
-        from railhopf.plotting import sweep_figure
-
         title = f"{plugin.name} ({pset.name})"
         if plot and sw.values.size:
+            from railhopf.plotting import sweep_figure
+
             save_figure(sweep_figure(sw, pset.values[key], title), plot)
         if out:
             doc = {"model": plugin.name, "parameter_set": pset.name, **sw.to_dict(), "messages": sw.messages}
@@ -94,7 +94,10 @@ def critical(model, params, overrides, vmin, vmax, scan_step, sweep_spec, quanti
                       comments=[f"railhopf critical --sweep: model {plugin.name}, set {pset.name}, nonlinear"],
                       footer=["interrupted: the values finished before the interruption"] if sw.interrupted else [])
             write_json(Path(out) / "sweep.json", doc)
-            if sw.values.size:
+            (Path(out) / "sweep.png").unlink(missing_ok=True)  # never a figure of another run
+            if sw.values.size and not sw.interrupted:
+                from railhopf.plotting import sweep_figure
+
                 save_figure(sweep_figure(sw, pset.values[key], title), Path(out) / "sweep.png")
         if as_json:
             emit_json({"model": plugin.name, "parameter_set": pset.name, **sw.to_dict(), "messages": sw.messages})
