@@ -11,12 +11,13 @@
     one Dask round trip (about 25 ms: distributed's batched sends) is 10 % of it.
 (d) With --nonlinear only: the nonlinear critical speeds of the same 200 samples (continuation
     through each sample's fold, seconds per sample) on the process pool of 1 and of 2 workers, once
-    each (about 20 minutes on an idle 2-core machine).
+    each (about 20 minutes on an idle 2-core machine); with --nonlinear --dask on a LocalCluster of
+    1 and of 2 workers instead.
 (c) The result store: the SRT (srt6) 10,000-sample Monte Carlo of seed 003 on the process pool of 2,
     without and with the store (one SQLite row per task, committed at once).
 
-Run: python benchmarks/bench_scale.py [--quick] [--scaling] [--nonlinear]   (--quick: fewer tasks
-and samples; --scaling: (b) only; --nonlinear: (d) only)
+Run: python benchmarks/bench_scale.py [--quick] [--scaling] [--nonlinear [--dask]]   (--quick:
+fewer tasks and samples; --scaling: (b) only; --nonlinear: (d) only)
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ from railhopf.executors import DaskExecutor, SerialExecutor, local_executor, uno
 QUICK = "--quick" in sys.argv
 SCALING_ONLY = "--scaling" in sys.argv
 NONLINEAR_ONLY = "--nonlinear" in sys.argv
+ON_DASK = "--dask" in sys.argv
 TASKS = 200 if QUICK else 1000
 COOPERRIDER = 40 if QUICK else 200
 SRT = 2000 if QUICK else 10_000
@@ -86,13 +88,14 @@ def nonlinear() -> None:
     os.environ["RAILHOPF_THREADS"] = "1"
     times, values = [], []
     for w in (1, 2):
-        with local_executor(w) as ex:
+        with (DaskExecutor(local_workers=w) if ON_DASK else local_executor(w)) as ex:
             t, v = cooperrider(ex, quantity="nonlinear")
         times.append(t)
         values.append(v)
         print(f"    {w} worker(s): {t:.1f} s ({t / COOPERRIDER:.2f} s per sample)", flush=True)
     assert np.array_equal(values[0], values[1], equal_nan=True)
-    print(f"(d) {COOPERRIDER} cooperrider nonlinear critical speeds, process pool: speed-up {times[0] / times[1]:.2f} "
+    engine = "Dask LocalCluster" if ON_DASK else "process pool"
+    print(f"(d) {COOPERRIDER} cooperrider nonlinear critical speeds, {engine}: speed-up {times[0] / times[1]:.2f} "
           f"(identical results)")
 
 
