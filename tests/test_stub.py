@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ast
 import importlib.util
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -57,8 +58,24 @@ def test_stub_names_match_the_compiled_module(module, stub):
         assert _public(declared) == own, name
 
 
-@pytest.mark.skipif(importlib.util.find_spec("mypy") is None, reason="mypy not installed (pip install .[dev])")
-def test_mypy_stubtest_accepts_the_stub(tmp_path):
-    run = subprocess.run([sys.executable, "-m", "mypy.stubtest", "railhopf._core"], capture_output=True, text=True,
-                         cwd=tmp_path)
+def _stubtest(tmp_path: Path, extra: str = "") -> subprocess.CompletedProcess:
+    """mypy.stubtest of railhopf._core against the stubs of the source tree, copied as a stub-only
+    package on MYPYPATH (an editable install hides them from mypy, and a package without py.typed
+    would be skipped, "Success" without a check); ``extra`` is appended to the top-level stub."""
+    root = tmp_path / "stubs" / "railhopf"
+    (root / "_core").mkdir(parents=True)
+    (root / "__init__.pyi").write_text("")
+    (root / "_core" / "__init__.pyi").write_text((STUBS / "_core.pyi").read_text() + extra)
+    (root / "_core" / "contact.pyi").write_text((STUBS / "_core" / "contact.pyi").read_text())
+    allowlist = Path(__file__).with_name("stubtest_allowlist.txt")
+    return subprocess.run([sys.executable, "-m", "mypy.stubtest", "railhopf._core", "--allowlist", str(allowlist),
+                           "--concise"], capture_output=True, text=True, cwd=tmp_path,
+                          env={**os.environ, "MYPYPATH": str(tmp_path / "stubs")})
+
+
+@pytest.mark.skipif(importlib.util.find_spec("mypy") is None, reason="mypy not installed (pip install .[test])")
+def test_mypy_stubtest_accepts_the_stub_and_catches_a_wrong_one(tmp_path):
+    run = _stubtest(tmp_path / "a")
     assert run.returncode == 0, run.stdout + run.stderr
+    wrong = _stubtest(tmp_path / "b", "def not_in_the_kernel(x: int) -> int: ...\n")  # the check checks
+    assert wrong.returncode != 0 and "railhopf._core.not_in_the_kernel" in wrong.stdout, wrong.stdout + wrong.stderr

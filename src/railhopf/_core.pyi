@@ -1,6 +1,7 @@
 """Type stub of railhopf._core, the C++ kernel (cpp/bindings): integrators, linear stability, the
-stepped ramp and the model classes. Checked against the compiled module by tests/test_stub.py
-(with mypy installed, by ``python -m mypy.stubtest railhopf._core``)."""
+stepped ramp and the model classes. Checked against the compiled module by tests/test_stub.py:
+names, and ``mypy.stubtest`` with tests/stubtest_allowlist.txt (pybind11's metaclass, the
+constructors Python cannot call)."""
 from __future__ import annotations
 
 import typing
@@ -10,7 +11,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from railhopf._core import contact as contact
-__all__: list[str] = ['CFunctionModel', 'Car17', 'Car17V', 'Cooperrider', 'CriticalSpeedResult', 'Eigensystem', 'MAX_STEPS', 'Model', 'ModelDomainError', 'PLUGIN_ABI', 'PluginModel', 'PythonModel', 'RampResult', 'RigidBogie', 'Solution', 'SpeedRamp', 'Srt6', 'TrackInput', 'Wheelset', 'contact', 'critical_speed', 'eigen', 'integrate', 'jacobian', 'plugin_table', 'ramp', 'request_stop', 'shooting_segment']
 class Model:
     """
     A first-order model dx/dt = f(t, x; V) with bound parameters.
@@ -169,7 +169,7 @@ class _BuiltinModel(Model):
     """A built-in model class: its table (cpp/include/railhopf/model.hpp ModelTable) as class attributes."""
     description: typing.ClassVar[str]
     name: typing.ClassVar[str]
-    output_names: typing.ClassVar[tuple[str, ...]]
+    output_names: typing.ClassVar[tuple[str, ...]]  # type: ignore[assignment]  # the class attribute shadows Model's property
     parameters: typing.ClassVar[tuple[tuple[str, str, str, str], ...]]  # (name, unit, description, check)
     states: typing.ClassVar[tuple[str, ...]]
     bodies: typing.ClassVar[dict[str, str]]

@@ -8,7 +8,6 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__: list[str] = ['ContactMechanics', 'ContactSource', 'PolynomialContact', 'SplineSet', 'TableContact', 'linear_cone']
 class SplineSet:
     """
     Cubic C2 splines of several columns over shared knots.
