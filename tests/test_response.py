@@ -152,3 +152,19 @@ def test_an_interrupted_study_resumes_from_its_store_with_the_uninterrupted_indi
     assert json.dumps([s.indices for s in resumed.speeds]) == json.dumps([s.indices for s in full.speeds])
     with pytest.raises(InputError, match="distance: store 150.0, this run 200.0"):
         responses(["vehicle1"], "car17v", store=str(tmp_path), resume=True, **{**kw, "distance": 200.0})
+
+
+def test_combinations_submitted_at_once_on_a_pool_give_the_separate_runs():
+    """Two parameter sets' speeds in one submission to a pool of 2: each set's indices equal its
+    own serial run, in its own result, in the order of the speeds."""
+    from railhopf.analysis.response import responses
+    from railhopf.executors import local_executor
+
+    kw = dict(speeds=[40.0, 60.0], distance=150.0, linear_critical=False)
+    with local_executor(2) as ex:
+        both = responses(["vehicle1", "vehicle2"], "car17v", executor=ex, **kw)
+    assert [r.parameter_set for r in both] == ["vehicle1", "vehicle2"]
+    for r in both:
+        alone = response("car17v", r.parameter_set, **kw)
+        assert [s.speed_m_s for s in r.speeds] == [40.0, 60.0] and not r.interrupted
+        assert json.dumps([s.indices for s in r.speeds]) == json.dumps([s.indices for s in alone.speeds])

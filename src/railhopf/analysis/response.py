@@ -300,7 +300,7 @@ def response(model: str, params: Any = None, contact: str | None = None, *, trac
     already there is taken from it (``from_store`` counts them), except the ``history_speed``'s."""
     prep = _prepare(model, params, contact, track, spectrum, seed, wavelengths, speeds, distance, settle, dt,
                     history_speed, overrides, linear_critical)
-    return _run(prep, executor, progress, nonlinear_critical_speed, store)
+    return _run([prep], executor, progress, nonlinear_critical_speed, store)[0]
 
 
 @dataclass
@@ -356,47 +356,55 @@ def _prepare(model, params, contact, track, spectrum, seed, wavelengths, speeds,
     return _Prepared(plugin, pset, contact, speeds, distance, track, columns, tasks, vc)
 
 
-def _run(prep: _Prepared, executor: Executor | None, progress: Callable[[int], None] | None,
-         nonlinear_critical_speed: float | None, store: ResultStore | None) -> ResponseResult:
-    """Run the tasks of ``prep`` (the store's finished ones taken from it) into a :class:`ResponseResult`."""
-    plugin, pset, contact, speeds, tasks = prep.plugin, prep.pset, prep.contact, prep.speeds, prep.tasks
+def _run(preps: list[_Prepared], executor: Executor | None, progress: Callable[[int], None] | None,
+         nonlinear_critical_speed: float | None, store: ResultStore | None) -> list[ResponseResult]:
+    """Run the tasks of every combination in ``preps`` (the store's finished ones taken from it),
+    submitted at once so that no worker waits for another combination's last speed; one
+    :class:`ResponseResult` per combination."""
     executor = executor or SerialExecutor()
-    done: dict[int, dict] = {}
-    keys: list[str] = []
+    tasks = [(c, k, t) for c, prep in enumerate(preps) for k, t in enumerate(prep.tasks)]
+    done: dict[tuple[int, int], dict] = {}
+    keys: dict[tuple[int, int], str] = {}
     if store is not None:
-        track_key = task_key(prep.columns)
-        keys = [task_key([t[0], t[1], t[2], track_key, *t[4:10]]) for t in tasks]
+        track_keys = [task_key(prep.columns) for prep in preps]
+        keys = {(c, k): task_key([t[0], t[1], t[2], track_keys[c], *t[4:10]]) for c, k, t in tasks}
         stored = store.finished()
-        done = {k: stored[key] for k, key in enumerate(keys) if key in stored and not tasks[k][-1]}
+        done = {(c, k): stored[keys[c, k]] for c, k, t in tasks if keys[c, k] in stored and not t[-1]}
         if done and progress is not None:
             progress(len(done))
-    from_store = len(done) if store is not None else None
-    todo = [k for k in range(len(tasks)) if k not in done]
+    from_store = [sum(1 for c_, _ in done if c_ == c) if store is not None else None for c in range(len(preps))]
+    todo = [(c, k) for c, k, _ in tasks if (c, k) not in done]
     interrupted = False
     try:
-        for j, res in unordered(executor, run_speed, [tasks[k] for k in todo]):
+        for j, res in unordered(executor, run_speed, [preps[c].tasks[k] for c, k in todo]):
             with signals_deferred():  # recorded and saved whole, or not at all
                 done[todo[j]] = res
                 if store is not None:
-                    store.put(keys[todo[j]], todo[j], {k: v for k, v in res.items() if k != "history"})
+                    c, k = todo[j]
+                    store.put(keys[c, k], sum(len(p.tasks) for p in preps[:c]) + k,
+                              {key: v for key, v in res.items() if key != "history"})
             if progress is not None:
                 progress(1)
     except KeyboardInterrupt:
         interrupted = True
-    rows, histories = [], None
-    for k, v in enumerate(speeds):
-        if k not in done:
-            rows.append(SpeedResponse(v, "not_run", "interrupted before this speed finished"))
-            continue
-        d = done[k]
-        if "history" in d:
-            histories = {"speed_m_s": v, **d["history"]}
-        rows.append(SpeedResponse(v, d["status"], d["message"], d["indices"], d["wall_s"], d["simulated_s"]))
-    meta = {k: v for k, v in prep.track.meta.items()}
-    status = "interrupted" if interrupted else ("ok" if any(r.status == "ok" for r in rows) else "failed")
-    return ResponseResult(plugin.name, pset.name, contact, meta, prep.distance, rows, prep.vc,
-                          float("nan") if nonlinear_critical_speed is None else float(nonlinear_critical_speed),
-                          interrupted, status, histories, from_store)
+    results = []
+    for c, prep in enumerate(preps):
+        rows, histories = [], None
+        for k, v in enumerate(prep.speeds):
+            if (c, k) not in done:
+                rows.append(SpeedResponse(v, "not_run", "interrupted before this speed finished"))
+                continue
+            d = done[c, k]
+            if "history" in d:
+                histories = {"speed_m_s": v, **d["history"]}
+            rows.append(SpeedResponse(v, d["status"], d["message"], d["indices"], d["wall_s"], d["simulated_s"]))
+        cut = interrupted and any(r.status == "not_run" for r in rows)
+        status = "interrupted" if cut else ("ok" if any(r.status == "ok" for r in rows) else "failed")
+        results.append(ResponseResult(prep.plugin.name, prep.pset.name, prep.contact, dict(prep.track.meta),
+                                      prep.distance, rows, prep.vc,
+                                      float("nan") if nonlinear_critical_speed is None else float(nonlinear_critical_speed),
+                                      cut, status, histories, from_store[c]))
+    return results
 
 
 def responses(params: Sequence[Any], model: str, *, track: Track | None = None, spectrum: str = "german-high",
@@ -407,7 +415,8 @@ def responses(params: Sequence[Any], model: str, *, track: Track | None = None, 
               linear_critical: bool = True, nonlinear_critical_speed: float | None = None,
               store: str | None = None, resume: bool = False) -> list[ResponseResult]:
     """:func:`response` of each parameter set in ``params`` (with its own contact source) on one
-    track, until one is interrupted; every combination is checked before any work. ``store`` (a
+    track; every combination is checked before any work, and all their speeds are submitted at once
+    (on Ctrl-C each result keeps its finished speeds). ``store`` (a
     directory): the study's result store (:class:`~railhopf.store.ResultStore`), every finished speed
     written at once; ``resume`` runs only the speeds missing from the store of the same study
     (another study's is refused, naming the difference). Other arguments as :func:`response`."""
@@ -420,13 +429,8 @@ def responses(params: Sequence[Any], model: str, *, track: Track | None = None, 
              "speeds_m_s": [float(v) for v in speeds], "distance": distance, "settle_m": settle, "dt_s": dt,
              "overrides": dict(overrides or {})}
     db = ResultStore(store, study, resume) if store is not None else None
-    results = []
     try:
-        for prep in preps:
-            results.append(_run(prep, executor, progress, nonlinear_critical_speed, db))
-            if results[-1].interrupted:
-                break
+        return _run(preps, executor, progress, nonlinear_critical_speed, db)
     finally:
         if db is not None:
             db.close()
-    return results
