@@ -8,7 +8,8 @@ from railhopf.analysis.montecarlo import MonteCarlo, monte_carlo, standardized_r
 from railhopf.analysis.normal_form import NormalForm, NormalFormMap, normal_form, normal_form_map
 from railhopf.analysis.periodic import Continuation, PeriodicOrbit, continue_orbits, periodic_orbit
 from railhopf.analysis.ramp import Jump, Ramp, RampBranch, ramp
-from railhopf.analysis.response import ResponseResult, linear_response_rms, response
+from railhopf.analysis.response import ResponseResult, linear_response_rms, response, responses
+from railhopf.analysis.sensitivity import Sensitivity, sensitivity
 from railhopf.analysis.simulate import Simulation, simulate
 
 __all__ = [
@@ -27,6 +28,7 @@ __all__ = [
     "RampBranch",
     "ResponseResult",
     "RootLocus",
+    "Sensitivity",
     "Simulation",
     "Sweep",
     "compare",
@@ -40,7 +42,9 @@ __all__ = [
     "linear_response_rms",
     "ramp",
     "response",
+    "responses",
     "root_locus",
+    "sensitivity",
     "simulate",
     "standardized_regression",
     "sweep",
