@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -176,3 +177,23 @@ def test_a_stiffer_cooperrider_hunts_below_its_linear_critical_speed_as_the_down
     kept, lost = float(periodic.min()), float(d.speeds[d.speeds < periodic.min()].max())
     assert d.state[d.speeds == lost][0] == "stationary" and d.amplitude_m[d.speeds == kept][0] > 4e-3
     assert lost <= vn <= kept and kept - lost < 0.11  # 84.5 and 84.6 m/s
+
+
+def test_nonlinear_samples_do_not_depend_on_the_kernel_threads_or_the_engine(monkeypatch):
+    """The shooting Jacobian's columns are split over RAILHOPF_THREADS threads (2 here, in this
+    process) or run on one (pool workers): the nonlinear critical speeds are identical to the bit."""
+    from railhopf.analysis import monte_carlo
+    from railhopf.executors import SerialExecutor, local_executor
+
+    plugin, pset = resolve("rigid-bogie", None)
+    sub = pset.with_values(plugin, SUBCRITICAL)
+    kw = dict(model=plugin, params=sub, vary=["cd3", "cd1"], samples=4, sigma=0.05, seed=2, vmin=40.0, vmax=70.0,
+              quantity="nonlinear", bootstrap=10)
+    monkeypatch.setenv("RAILHOPF_THREADS", "2")
+    here = monte_carlo(**kw, executor=SerialExecutor())
+    monkeypatch.delenv("RAILHOPF_THREADS")  # the pool's workers get RAILHOPF_THREADS=1 (executors.ONE_THREAD)
+    with local_executor(2) as ex:
+        assert ex.submit(os.getenv, "RAILHOPF_THREADS").result() == "1"
+        pooled = monte_carlo(**kw, executor=ex)
+    assert np.isfinite(here.critical_speeds).all() and here.subcritical_fraction == 1.0
+    np.testing.assert_array_equal(pooled.critical_speeds, here.critical_speeds)
