@@ -82,12 +82,13 @@ def sensitivity_command(model, params, overrides, method, vary, sigma, bounds, s
             result = sensitivity(plugin, pset, names, method, samples, sigma, b, quantity, seed, ex, vmin, vmax,
                                  progress=lambda n: bar.advance(task, n), track_run=run,
                                  store=str(outdir) if outdir else None, resume=resume, batch=chunk)
-    except KeyboardInterrupt:
-        if outdir:
-            for name in ("indices.json", "runs.csv", "indices.png"):  # never beside another run's store
+    except BaseException as exc:  # Ctrl-C, a failed run: no outputs of a previous study beside this store
+        if outdir and not isinstance(exc, InputError):  # bad input: nothing was touched
+            for name in ("indices.json", "runs.csv", "indices.png"):
                 (outdir / name).unlink(missing_ok=True)
-            click.echo(f"every finished run is kept in {outdir / STORE_NAME}: run the same command with --resume "
-                       "to compute only the others", err=True)
+            if isinstance(exc, KeyboardInterrupt) and (outdir / STORE_NAME).exists():
+                click.echo(f"every finished run is kept in {outdir / STORE_NAME}: run the same command with "
+                           "--resume to compute only the others", err=True)
         raise
     doc = result.to_dict()
     if outdir and result.store_counts and result.store_counts["from_store"]:
