@@ -45,7 +45,7 @@ def plugin_path(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def wheelset_plugin_path(tmp_path_factory):
-    """The contact-model example (examples/railhopf-wheelset-plugin, C ABI version 2) built against the
+    """The contact-model example (examples/railhopf-wheelset-plugin, C ABI version 3) built against the
     installed railhopf's headers and installed into a temporary directory."""
     target = tmp_path_factory.mktemp("wheelset-plugin")
     subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--no-build-isolation",

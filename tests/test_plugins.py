@@ -81,7 +81,7 @@ def test_unknown_model_lists_the_installed_ones():
         registry.get_model("nope")
 
 
-# --- a contact model as a separate package: C ABI version 2 (examples/railhopf-wheelset-plugin) ---
+# --- a contact model as a separate package: C ABI version 3 (examples/railhopf-wheelset-plugin) ---
 
 
 def _same(a, b, path=""):
@@ -147,5 +147,22 @@ def test_plugin_capsule_with_the_wrong_name_is_refused():
 
     capsule = ctypes.pythonapi.PyCapsule_New
     capsule.restype, capsule.argtypes = ctypes.py_object, [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_void_p]
-    with pytest.raises(ValueError, match="capsule must be named 'railhopf.model_v2'"):
+    with pytest.raises(ValueError, match="capsule must be named 'railhopf.model_v3' \\(or 'railhopf.model_v2'\\)"):
         _core.plugin_table(capsule(ctypes.cast(ctypes.pointer(ctypes.c_int(2)), ctypes.c_void_p), b"other", None))
+
+
+def test_contact_plugin_runs_on_the_track_as_the_built_in_model(wheelset_plugin_path):
+    """ABI 3: the plugin declares its wheelset's position and takes its forces from
+    host->wheelset_forces_on_track, so `railhopf response` drives it over the irregular track: the
+    same indices as the built-in `wheelset` on the same synthesised track, at every speed."""
+    docs = {}
+    for name in ("wheelset", "plugin-wheelset"):
+        docs[name] = json.loads(cli(wheelset_plugin_path, "response", "--model", name, "--speeds", "40,80",
+                                    "--wavelengths", "3:100", "--distance", "300", "--json"))
+    a, b = (docs[n]["results"][0] for n in ("wheelset", "plugin-wheelset"))
+    for s in a["speeds"] + b["speeds"]:
+        s.pop("wall_s")
+    assert [s["status"] for s in a["speeds"]] == ["ok", "ok"]
+    _same(b["speeds"], a["speeds"])
+    yq = [s["indices"]["derailment_quotient"]["value"] for s in a["speeds"]]
+    assert min(yq) > 0.1  # the track moves the wheelset: Y/Q of the centred wheelset on the ideal track is 0.0088

@@ -278,7 +278,7 @@ class Wheelset(_TrackDrivenModel):
         ...
 class PluginModel(Model):
     """
-    A model from a compiled plugin through the C ABI version 2 (railhopf/plugin.h).
+    A model from a compiled plugin through the C ABI version 3 (railhopf/plugin.h).
     """
     def __init__(self, capsule: object, parameters: Sequence[float], contact: contact.ContactSource | None = None) -> None:
         ...
@@ -287,6 +287,23 @@ class PluginModel(Model):
         """
         Centred rolling radius of the contact source [m] (0 without contact).
         """
+    @property
+    def takes_track(self) -> bool:
+        """
+        The plugin declares its wheelsets (ABI 3): it runs on a track input.
+        """
+    def set_track(self, track: TrackInput | None) -> None:
+        """
+        Drive the model by a track input (None: the ideal track).
+        """
+    @property
+    def wheelset_positions(self) -> list[float]:
+        """
+        Longitudinal positions of the wheelsets [m], forward positive (empty: no track input).
+        """
+    @property
+    def has_track(self) -> bool:
+        ...
 class RampResult:
     """
     Result of ramp() (picklable: chunks run in worker processes).

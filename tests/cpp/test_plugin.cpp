@@ -1,6 +1,7 @@
-// The C ABI version 2 (railhopf/plugin.h, railhopf/plugin_model.hpp): a plugin's declaration is
-// validated (ABI version, checks), and its right-hand side composes the host's wheelset forces and
-// suspension elements to the same numbers as the built-in wheelset model.
+// The C ABI version 3 (railhopf/plugin.h, railhopf/plugin_model.hpp): a plugin's declaration is
+// validated (ABI version, checks; version 2 still loads, without track input), and its right-hand
+// side composes the host's wheelset forces and suspension elements to the same numbers as the
+// built-in wheelset model.
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -37,7 +38,7 @@ railhopf_model declaration(int abi, const char* check) {
   for (int i = 0; i < 12; ++i) params[i] = kParameters[i];
   params[0].check = check;
   return {abi, "c-wheelset", "test", 5, kStates, 12, params, 0, nullptr, 0, nullptr, 0, nullptr, 1, wheelset_rhs,
-          nullptr};
+          nullptr, 0, nullptr};
 }
 
 std::shared_ptr<const contact::ContactSource> cone() {
@@ -63,8 +64,21 @@ TEST(plugin_declaration_is_validated) {
   } catch (const std::invalid_argument& e) {
     check = e.what();
   }
-  CHECK(abi.find("ABI 1") != std::string::npos && abi.find("ABI 2") != std::string::npos);
+  CHECK(abi.find("ABI 1") != std::string::npos && abi.find("ABI 3") != std::string::npos);
   CHECK(check.find("unknown check 'big'") != std::string::npos);
+  const railhopf_model v2 = declaration(2, "positive");  // a plugin built against ABI 2
+  CHECK(plugin_table(v2).states.size() == 5 && plugin_wheelset_positions(v2).empty());
+  const PluginModel old(&v2, {1400, 140, 915, 1e7, 5e6, 2e3, 1e3, 0.978, 8.2677e10, 0.15, 1, 0}, cone());
+  CHECK(!old.takes_track());
+  railhopf_model bad = declaration(RAILHOPF_PLUGIN_ABI, "positive");
+  bad.n_wheelsets = 2;  // positions missing
+  std::string wheelsets;
+  try {
+    plugin_table(bad);
+  } catch (const std::invalid_argument& e) {
+    wheelsets = e.what();
+  }
+  CHECK(wheelsets.find("2 wheelsets but no positions") != std::string::npos);
 }
 
 TEST(plugin_on_the_host_equals_the_built_in_wheelset) {

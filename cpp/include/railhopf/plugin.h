@@ -1,6 +1,6 @@
-/* railhopf's C ABI for compiled model plugins, version 2 (docs/plugins.md).
+/* railhopf's C ABI for compiled model plugins, version 3 (docs/plugins.md).
  *
- * A plugin exports a PyCapsule named "railhopf.model_v2" wrapping a pointer to a static
+ * A plugin exports a PyCapsule named "railhopf.model_v3" wrapping a pointer to a static
  * railhopf_model: the model's names (states, parameters with unit and check, outputs), declared
  * once, and its right-hand side. railhopf calls the right-hand side with a railhopf_host that gives
  * it railhopf's wheel-rail contact (the contact source the user chose: a table, a fit or a cone),
@@ -12,6 +12,9 @@
  * Conventions and units are those of cpp/include/railhopf/wheelset.hpp and contact/source.hpp:
  * SI units; track frame x forward, y to the left rail, z up; contact angles positive when the
  * normal leans towards the track centre; roll positive lifting the left wheel.
+ * Version 3 adds the track input: a model that declares its wheelsets' positions runs on track
+ * irregularities (host->rail_input, host->wheelset_forces_on_track). Plugins of version 2
+ * (capsule "railhopf.model_v2", a shorter railhopf_model) still load, on the ideal track only.
  * Functions returning int return 0 on success; a plugin's non-zero return stops the integration
  * with status model_error and the message set by host->fail (or the host's own message).
  */
@@ -22,8 +25,9 @@
 extern "C" {
 #endif
 
-#define RAILHOPF_PLUGIN_ABI 2
-#define RAILHOPF_MODEL_CAPSULE "railhopf.model_v2"
+#define RAILHOPF_PLUGIN_ABI 3
+#define RAILHOPF_MODEL_CAPSULE "railhopf.model_v3"
+#define RAILHOPF_MODEL_CAPSULE_V2 "railhopf.model_v2" /* version 2: loaded, without track input */
 
 /* Contact of one wheel at the wheelset's lateral displacement (railhopf::contact::WheelContact). */
 typedef struct {
@@ -65,6 +69,17 @@ typedef struct {
 #define RAILHOPF_SPIN_QUASI_STATIC 1
 #define RAILHOPF_SPIN_DYNAMIC 2
 
+/* The track irregularities under one wheelset at time t (railhopf::RailInput): values, time
+ * derivatives (V d/ds) and second time derivatives of the alignment a [m] (to the left), the
+ * vertical level z [m] (up), the cross level c [rad] (lifting the left rail) and the gauge
+ * widening g [m] (each rail outwards by g/2). Units m, m/s, m/s^2; rad, rad/s, rad/s^2. */
+typedef struct {
+  double a, va, aa;
+  double z, vz, az;
+  double c, vc, ac;
+  double g, vg, ag;
+} railhopf_rail_input;
+
 typedef struct { double f11, f12, f22, f33; } railhopf_creep_coefficients; /* [N, N m, N m^2, N] */
 typedef struct { double Fx, Fy, Mz; } railhopf_creep_forces;               /* [N, N, N m] */
 
@@ -94,6 +109,16 @@ struct railhopf_host {
   /* Report why the right-hand side fails (then return non-zero); the message reaches the user. */
   void (*fail)(const railhopf_host* host, const char* message);
   void* context; /* railhopf's own; do not touch */
+  /* ABI 3. The track under wheelset n (0-based, in the order of the model's wheelset_positions)
+   * at time t [s] and speed V [m/s], read at distance start + V t + (x_n - x_rear); all zero on
+   * the ideal track. Non-zero outside the track or for an unknown wheelset. */
+  int (*rail_input)(const railhopf_host* host, double t, double V, int wheelset, railhopf_rail_input* out);
+  /* ABI 3. wheelset_forces of wheelset n on the track at time t: the rails shifted by the
+   * alignment and the gauge, the track plane rolled by the cross level, the lateral creepage taken
+   * relative to the rails (as railhopf's built-in models); on the ideal track, wheelset_forces. */
+  int (*wheelset_forces_on_track)(const railhopf_host* host, double t, double V, int wheelset, double y, double vy,
+                                  double psi, double vpsi, double G, double mu, int saturate, int spin_mode,
+                                  double spin, railhopf_wheelset_forces* out);
 };
 
 /* One parameter: name, SI unit, meaning, and its check: "positive", "nonnegative", "flag" or "any". */
@@ -123,6 +148,10 @@ typedef struct {
   int (*rhs)(const railhopf_host* host, double t, const double* x, double V, const double* p, double* dx);
   /* The n_outputs derived quantities at (t, x; V); may be NULL when n_outputs is 0. */
   int (*outputs_at)(const railhopf_host* host, double t, const double* x, double V, const double* p, double* out);
+  /* ABI 3. Longitudinal positions of the wheelsets [m], forward positive, in the model's wheelset
+   * order; n_wheelsets 0: the model takes no track input (the ideal track only). */
+  int n_wheelsets;
+  const double* wheelset_positions;
 } railhopf_model;
 
 #ifdef __cplusplus

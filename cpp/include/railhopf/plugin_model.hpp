@@ -1,6 +1,7 @@
-// A model from a compiled plugin through the C ABI of railhopf/plugin.h (version 2): its table is
-// read from the plugin's railhopf_model, its right-hand side gets a railhopf_host that gives it the
-// contact source and the shared physics (wheelset forces, creep laws, suspension elements).
+// A model from a compiled plugin through the C ABI of railhopf/plugin.h (version 3, or 2 without
+// the track): its table is read from the plugin's railhopf_model, its right-hand side gets a
+// railhopf_host that gives it the contact source, the track input and the shared physics
+// (wheelset forces, creep laws, suspension elements).
 #pragma once
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "railhopf/model.hpp"
 #include "railhopf/plugin.h"
 #include "railhopf/suspension.hpp"
+#include "railhopf/track.hpp"
 #include "railhopf/wheelset.hpp"
 
 namespace railhopf {
@@ -52,18 +54,28 @@ inline void wheel_to_c(const contact::WheelContact& w, railhopf_wheel_contact& c
 
 inline void forces_to_c(const WheelForces& f, railhopf_wheel_forces& c) { c = {f.Fx, f.Fy, f.Mz, f.Ny, f.Nz, f.Fz}; }
 
+inline void wheelset_to_c(const WheelsetForces& w, railhopf_wheelset_forces* out) {
+  out->Fy = w.Fy, out->Mz = w.Mz, out->roll = w.roll, out->roll_rate = w.roll_rate;
+  out->spin = w.spin, out->spin_torque = w.spin_torque;
+  forces_to_c(w.left, out->left);
+  forces_to_c(w.right, out->right);
+}
+
 }  // namespace plugin_detail
 
 // The table a plugin declares, validated: ABI version, names, checks.
 inline ModelTable plugin_table(const railhopf_model& m) {
   const std::string name = m.name ? m.name : "";
-  if (m.abi != RAILHOPF_PLUGIN_ABI)
+  if (m.abi != RAILHOPF_PLUGIN_ABI && m.abi != 2)
     throw std::invalid_argument("plugin '" + name + "' was built for railhopf plugin ABI " + std::to_string(m.abi) +
-                                ", this railhopf has ABI " + std::to_string(RAILHOPF_PLUGIN_ABI));
+                                ", this railhopf has ABI " + std::to_string(RAILHOPF_PLUGIN_ABI) + " (and loads 2)");
   if (name.empty()) throw std::invalid_argument("plugin model has no name");
   if (!m.rhs) throw std::invalid_argument(name + ": plugin has no right-hand side");
   if (m.n_states <= 0) throw std::invalid_argument(name + ": plugin declares no states");
   if (m.n_outputs > 0 && !m.outputs_at) throw std::invalid_argument(name + ": plugin declares outputs but no outputs_at");
+  if (m.abi >= 3 && (m.n_wheelsets < 0 || (m.n_wheelsets > 0 && !m.wheelset_positions)))
+    throw std::invalid_argument(name + ": plugin declares " + std::to_string(m.n_wheelsets) +
+                                " wheelsets but no positions");
   ModelTable t;
   t.name = name;
   t.description = m.description ? m.description : "";
@@ -81,7 +93,13 @@ inline ModelTable plugin_table(const railhopf_model& m) {
   return t;
 }
 
-class PluginModel : public Model {
+// The wheelsets' positions a plugin declares [m] (none before ABI 3: the ideal track only).
+inline std::vector<double> plugin_wheelset_positions(const railhopf_model& m) {
+  if (m.abi < 3 || m.n_wheelsets <= 0) return {};
+  return std::vector<double>(m.wheelset_positions, m.wheelset_positions + m.n_wheelsets);
+}
+
+class PluginModel : public Model, public TrackDriven {
  public:
   // model: the plugin's declaration (static in the plugin); p: parameters in its order; source: the
   // contact source (required when the plugin uses contact, else ignored).
@@ -108,7 +126,14 @@ class PluginModel : public Model {
     host_.saturating_damper = &suspension::saturating_damper;
     host_.fail = [](const railhopf_host*, const char* message) { plugin_detail::failure() = message ? message : ""; };
     host_.context = this;
+    host_.rail_input = &rail_input_at;
+    host_.wheelset_forces_on_track = &wheelset_forces_on_track_at;
+    positions_ = plugin_wheelset_positions(*m_);
   }
+
+  std::vector<double> wheelset_positions() const override { return positions_; }
+  // The model declares its wheelsets (ABI 3), so it runs on a track input.
+  bool takes_track() const { return !positions_.empty(); }
 
   const ModelTable& table() const { return table_; }
   double centred_rolling_radius() const { return host_.r0; }
@@ -157,14 +182,46 @@ class PluginModel : public Model {
     const PluginModel& m = self(h);
     if (!m.src_) return plugin_detail::failure() = m.table_.name + ": no contact source", 1;
     try {
-      const WheelsetForces w = wheelset_forces(*m.src_, h->r0, V, y, vy, psi, vpsi, G, mu, saturate != 0,
-                                               railhopf::spin_mode(spin_mode), spin);
-      out->Fy = w.Fy, out->Mz = w.Mz, out->roll = w.roll, out->roll_rate = w.roll_rate;
-      out->spin = w.spin, out->spin_torque = w.spin_torque;
-      plugin_detail::forces_to_c(w.left, out->left);
-      plugin_detail::forces_to_c(w.right, out->right);
+      plugin_detail::wheelset_to_c(wheelset_forces(*m.src_, h->r0, V, y, vy, psi, vpsi, G, mu, saturate != 0,
+                                                   railhopf::spin_mode(spin_mode), spin), out);
       return 0;
     } catch (const std::exception& e) {  // outside the source's range, or an unknown spin mode
+      plugin_detail::failure() = e.what();
+      return 1;
+    }
+  }
+
+  // The track under wheelset n (0-based) at time t, speed V: zero on the ideal track.
+  RailInput rail_at(double t, double V, int n) const {
+    if (n < 0 || n >= static_cast<int>(positions_.size()))
+      throw ModelDomainError(table_.name + ": no wheelset " + std::to_string(n) + " (it declares " +
+                             std::to_string(positions_.size()) + ", numbered from 0)");
+    return track_ ? rail_input(t, V, positions_[n], n + 1) : RailInput{};
+  }
+
+  static int rail_input_at(const railhopf_host* h, double t, double V, int n, railhopf_rail_input* out) {
+    try {
+      const RailInput r = self(h).rail_at(t, V, n);
+      *out = {r.a, r.va, r.aa, r.z, r.vz, r.az, r.c, r.vc, r.ac, r.g, r.vg, r.ag};
+      return 0;
+    } catch (const ModelDomainError& e) {
+      plugin_detail::failure() = e.what();
+      return 1;
+    }
+  }
+
+  static int wheelset_forces_on_track_at(const railhopf_host* h, double t, double V, int n, double y, double vy,
+                                         double psi, double vpsi, double G, double mu, int saturate, int spin_mode,
+                                         double spin, railhopf_wheelset_forces* out) {
+    const PluginModel& m = self(h);
+    if (!m.src_) return plugin_detail::failure() = m.table_.name + ": no contact source", 1;
+    try {
+      const RailInput r = m.rail_at(t, V, n);
+      plugin_detail::wheelset_to_c(wheelset_forces(*m.src_, h->r0, V, y, vy, psi, vpsi, G, mu, saturate != 0,
+                                                   railhopf::spin_mode(spin_mode), spin, m.track_ ? &r : nullptr),
+                                   out);
+      return 0;
+    } catch (const std::exception& e) {
       plugin_detail::failure() = e.what();
       return 1;
     }
@@ -175,6 +232,7 @@ class PluginModel : public Model {
   std::vector<double> p_;
   std::shared_ptr<const contact::ContactSource> src_;
   railhopf_host host_{};
+  std::vector<double> positions_;
 };
 
 }  // namespace railhopf

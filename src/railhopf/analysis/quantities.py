@@ -115,7 +115,7 @@ def index_run(plugin: Any, pset: Any, speed: float | None, spectrum: str = "germ
         raise InputError(f"--distance {distance:g} m must be positive")
     get_spectrum(spectrum)
     core = build(plugin, pset.values, pset.contact)
-    if not getattr(type(core), "takes_track", False):
+    if not getattr(core, "takes_track", False):
         raise InputError(f"model '{plugin.name}' takes no track input, so it has no index quantities")
     if index is not None and not any(n.startswith(INDEX_OUTPUTS[index]) for n in core.output_names):
         raise InputError(f"model '{plugin.name}' has no output for {index} (it needs {INDEX_OUTPUTS[index]}...; "

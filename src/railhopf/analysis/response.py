@@ -57,7 +57,7 @@ def track_input(track: Track, components: Sequence[str] = COMPONENTS) -> Any:
 
 
 def _takes_track(core: Any) -> None:
-    if not getattr(type(core), "takes_track", False):
+    if not getattr(core, "takes_track", False):
         raise InputError(f"model '{getattr(type(core), 'name', type(core).__name__)}' takes no track input "
                          "(only the models with wheel-rail contact do)")
 

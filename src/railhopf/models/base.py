@@ -7,8 +7,8 @@ A model plugin is a class (or instance) registered under the entry-point group
 - a C++ model compiled into railhopf's kernel (the built-ins: subclass :class:`KernelModelPlugin`,
   which reads name, description, states, parameters and outputs from the kernel class's table);
 - a right-hand side in Python/numpy (subclass :class:`PythonModelPlugin`, implement ``rhs``);
-- a compiled model exported by a third-party extension through the C ABI version 2
-  (``railhopf/plugin.h``, a PyCapsule named ``railhopf.model_v2``): its names declared once in C,
+- a compiled model exported by a third-party extension through the C ABI version 3
+  (``railhopf/plugin.h``, a PyCapsule named ``railhopf.model_v3``): its names declared once in C,
   railhopf's contact sources, wheelset forces, creep laws and suspension elements at hand
   (subclass :class:`CompiledModelPlugin`, set ``capsule``);
 - a bare C function in a PyCapsule named ``railhopf.rhs_v1`` (version 1 of the C ABI, no contact;
@@ -251,9 +251,9 @@ class CFunctionModelPlugin(ModelPlugin):
 
 
 class CompiledModelPlugin(ModelPlugin):
-    """A compiled model through railhopf's C ABI version 2 (``railhopf/plugin.h``, docs/plugins.md).
+    """A compiled model through railhopf's C ABI version 3 (``railhopf/plugin.h``, docs/plugins.md).
 
-    Set ``capsule`` to a function returning the PyCapsule named ``"railhopf.model_v2"`` of the
+    Set ``capsule`` to a function returning the PyCapsule named ``"railhopf.model_v3"`` of the
     plugin's ``railhopf_model``; name, description, states, parameters, outputs, coordinates,
     contact coordinates and contact use come from that declaration. Set ``default_parameter_set``,
     ``parameter_dir()`` and, for a model on contact, ``default_contact``. The model runs entirely in

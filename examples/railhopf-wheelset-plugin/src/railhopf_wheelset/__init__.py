@@ -1,7 +1,7 @@
 """Example railhopf contact-model plugin: a single wheelset on railhopf's wheel-rail contact, in C.
 
 The model (``_wheelset.c``) declares its states, parameters and outputs once through railhopf's C
-ABI version 2 (``railhopf/plugin.h``) and takes its wheel-rail forces from the contact source the
+ABI version 3 (``railhopf/plugin.h``) and takes its wheel-rail forces from the contact source the
 user chooses (``--contact``: a table, a fit or a cone). It is railhopf's built-in ``wheelset``
 written as a third-party package; the tests check that both give the same numbers.
 """

@@ -1,12 +1,14 @@
 /* A single wheelset on railhopf's wheel-rail contact, held by primary springs and dampers to a frame
- * that runs along the track at constant speed, through railhopf's C ABI version 2 (railhopf/plugin.h).
+ * that runs along the track at constant speed, through railhopf's C ABI version 3 (railhopf/plugin.h).
  * The same equations as railhopf's built-in model `wheelset` (docs/models/wheelset.md):
  *
  *   Mw y''    = Fy(contact) - 2 Kpy y - 2 Cpy y'
  *   Iwz psi'' = Mz(contact) - 2 dw^2 (Kpx psi + Cpx psi') - Iwy (V / r0 + om) roll'
  *   Iwy om'   = spin moment of the creep forces (spin = 2; om relaxes to 0 otherwise)
  *
- * with the wheel-rail forces Fy, Mz, the roll rate, the spin and r0 from railhopf (host->wheelset_forces). */
+ * with the wheel-rail forces Fy, Mz, the roll rate, the spin and r0 from railhopf
+ * (host->wheelset_forces_on_track: on track irregularities when railhopf drives the model by a
+ * track, `railhopf response`; the model declares its one wheelset at x = 0). */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 
@@ -18,6 +20,7 @@ static const char* const STATES[] = {"y", "dy", "psi", "dpsi", "om"};
 static const char* const COORDINATES[] = {"y", "psi"};
 static const char* const CONTACT_COORDINATES[] = {"y"};
 static const char* const OUTPUTS[] = {"YL_N", "QL_N", "YR_N", "QR_N"};
+static const double WHEELSET_POSITIONS[] = {0.0};
 static const railhopf_parameter PARAMETERS[N_PARAMETERS] = {
     {"Mw", "kg", "wheelset mass", "positive"},
     {"Iwy", "kg m^2", "wheelset pitch (spin) inertia", "nonnegative"},
@@ -33,11 +36,13 @@ static const railhopf_parameter PARAMETERS[N_PARAMETERS] = {
     {"spin", "1", "rotation: 0 held at V/r0, 1 free quasi-static, 2 free dynamic", "nonnegative"},
 };
 
-/* dx and the wheel-rail forces w at state x, speed V [m/s]. */
-static int forces(const railhopf_host* h, const double* x, double V, const double* p, double* dx,
+/* dx and the wheel-rail forces w at time t [s], state x, speed V [m/s]. */
+static int forces(const railhopf_host* h, double t, const double* x, double V, const double* p, double* dx,
                   railhopf_wheelset_forces* w) {
   const int spin = (int)p[SPIN];
-  if (h->wheelset_forces(h, V, x[0], x[1], x[2], x[3], p[G], p[MU], p[SATURATE] != 0.0, spin, x[4], w) != 0) return 1;
+  if (h->wheelset_forces_on_track(h, t, V, 0, x[0], x[1], x[2], x[3], p[G], p[MU], p[SATURATE] != 0.0, spin, x[4],
+                                  w) != 0)
+    return 1;
   const double Fpy = 2 * (h->spring(p[KPY], x[0]) + h->damper(p[CPY], x[1]));
   const double Mpz = 2 * p[DW] * (h->spring(p[KPX], p[DW] * x[2]) + h->damper(p[CPX], p[DW] * x[3]));
   dx[0] = x[1];
@@ -50,15 +55,13 @@ static int forces(const railhopf_host* h, const double* x, double V, const doubl
 
 static int rhs(const railhopf_host* h, double t, const double* x, double V, const double* p, double* dx) {
   railhopf_wheelset_forces w;
-  (void)t;
-  return forces(h, x, V, p, dx, &w);
+  return forces(h, t, x, V, p, dx, &w);
 }
 
 static int outputs_at(const railhopf_host* h, double t, const double* x, double V, const double* p, double* out) {
   railhopf_wheelset_forces w;
   double dx[5];
-  (void)t;
-  if (forces(h, x, V, p, dx, &w) != 0) return 1;
+  if (forces(h, t, x, V, p, dx, &w) != 0) return 1;
   out[0] = w.left.Fy + w.left.Ny;  /* guiding force Y [N] */
   out[1] = w.left.Nz + w.left.Fz;  /* wheel load Q [N] */
   out[2] = w.right.Fy + w.right.Ny;
@@ -78,6 +81,7 @@ static const railhopf_model MODEL = {
     1, /* uses contact */
     rhs,
     outputs_at,
+    1, WHEELSET_POSITIONS,
 };
 
 static PyObject* model_capsule(PyObject* self, PyObject* args) {
@@ -87,7 +91,7 @@ static PyObject* model_capsule(PyObject* self, PyObject* args) {
 }
 
 static PyMethodDef METHODS[] = {
-    {"model_capsule", model_capsule, METH_NOARGS, "The railhopf_model of the wheelset (railhopf.model_v2)."},
+    {"model_capsule", model_capsule, METH_NOARGS, "The railhopf_model of the wheelset (railhopf.model_v3)."},
     {NULL, NULL, 0, NULL},
 };
 
