@@ -7,6 +7,7 @@ R = -l1 / (2 l2); period 2 pi / w; nontrivial Floquet multiplier exp((2 pi / w) 
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -231,15 +232,22 @@ class Rossler(PythonModelPlugin):
         return np.array([-x[1] - x[2], x[0] + p["a"] * x[1], p["b"] + x[2] * (x[0] - p["c"])])
 
 
+@functools.lru_cache(maxsize=1)
+def rossler_branch():
+    """The period-1 branch of Rossler's system (a = b = 0.2) in c from 2.75 through its period
+    doubling, continued once for the tests that read it."""
+    m = Rossler()
+    pset = ParameterSet(m.name, "test", {"a": 0.2, "b": 0.2, "c": 2.75})
+    return continue_orbits(m, pset, vmin=1.0, vmax=2.0, from_hopf=False, speed=1.0, init={"x": 1.0, "y": -3.0},
+                           t_settle=100.0, parameter="c", pmin=2.7, pmax=2.9, coordinate="y", direction=1,
+                           amplitude_scale=3.0, parameter_scale=0.05, max_amplitude=100.0)
+
+
 def test_period_doubling_of_the_rossler_cycle():
     """PD within 0.5 % of the published c = 2.83244 (Wilczak & Zgliczynski 2009, above; it lies in their
     enclosure [2.83244, 2.832446]), a multiplier of -1 there, stable before and unstable after, and
     inside the bracket that time integration gives (test_rossler_period_by_time_integration)."""
-    m = Rossler()
-    pset = ParameterSet(m.name, "test", {"a": 0.2, "b": 0.2, "c": 2.75})
-    c = continue_orbits(m, pset, vmin=1.0, vmax=2.0, from_hopf=False, speed=1.0, init={"x": 1.0, "y": -3.0},
-                        t_settle=100.0, parameter="c", pmin=2.7, pmax=2.9, coordinate="y", direction=1,
-                        amplitude_scale=3.0, parameter_scale=0.05, max_amplitude=100.0)
+    c = rossler_branch()
     pd = [p for p in c.points if p.type == "PD"]
     assert len(pd) == 1 and pd[0].parameter_value == pytest.approx(2.83244, rel=5e-3)
     assert 2.83244 - 1e-6 < pd[0].parameter_value < 2.832446 + 1e-6
@@ -634,11 +642,7 @@ def test_rossler_period_doubling_against_a_scipy_poincare_map():
         return float(np.min(np.linalg.eigvals(J).real)) + 1.0
 
     c_scipy = brentq(test_function, 2.80, 2.87, xtol=1e-10)
-    m = Rossler()
-    pset = ParameterSet(m.name, "test", {"a": 0.2, "b": 0.2, "c": 2.75})
-    c = continue_orbits(m, pset, vmin=1.0, vmax=2.0, from_hopf=False, speed=1.0, init={"x": 1.0, "y": -3.0},
-                        t_settle=100.0, parameter="c", pmin=2.7, pmax=2.9, coordinate="y", direction=1,
-                        amplitude_scale=3.0, parameter_scale=0.05, max_amplitude=100.0)
+    c = rossler_branch()
     pd = [p for p in c.points if p.type == "PD"]
     assert len(pd) == 1 and pd[0].parameter_value == pytest.approx(c_scipy, rel=1e-7)
 

@@ -394,7 +394,7 @@ def _initial_vector(prob: ShootingProblem, x0: np.ndarray, T: float, p: float, k
                     amplitude_scale: float | None, parameter_scale: float | None = None):
     """Unknown vector of the segments' starts along the orbit from x0, with the variable and residual
     scales (states: amplitude scale times the orbit's shape; T: the period; p: parameter_scale)."""
-    m, n = prob.m, prob.n
+    m = prob.m
     xs = [x0.copy()]
     sol = _core.integrate(prob.core(p), prob.speed_of(p), 0.0, x0, T,
                           t_eval=np.linspace(0, T, 8 * m + 1), rtol=prob.rtol, atol=prob.atol)

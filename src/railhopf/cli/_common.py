@@ -9,6 +9,7 @@ import signal
 import sys
 import time
 from dataclasses import replace
+from pathlib import Path
 from collections.abc import Callable
 from typing import Any
 
@@ -89,6 +90,28 @@ def yes_option(f: Callable) -> Callable:
     """--yes: allow counts and durations above the limits that guard against runs of hours."""
     return click.option("--yes", "yes", is_flag=True,
                         help="Allow counts and durations above the limits that guard against runs of hours.")(f)
+
+
+def resume_option(what: str) -> Callable:
+    """--resume of a study whose --out holds a result store of ``what`` (samples, runs, values, speeds)."""
+    return click.option("--resume", is_flag=True,
+                        help=f"Keep the finished {what} of the result store in --out (the same study) and compute "
+                             "only the missing ones.")
+
+
+def check_resume(resume: bool, out: str | None) -> None:
+    """--resume needs the store's directory."""
+    if resume and not out:
+        raise InputError("--resume needs --out (the directory of the result store)")
+
+
+def report_resumed(what: str, from_store: int, total: int, out: str) -> None:
+    """On stderr: how many of the study's ``what`` came from the store in ``out``, how many were computed."""
+    if from_store:
+        from railhopf.store import STORE_NAME
+
+        click.echo(f"resumed: {from_store} of {total} {what} from {Path(out) / STORE_NAME}, {total - from_store} "
+                   "computed", err=True)
 
 
 def workers_option(f: Callable) -> Callable:

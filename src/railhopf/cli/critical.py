@@ -12,7 +12,8 @@ from rich.table import Table
 from railhopf.analysis._common import SCAN_STEP_M_S, VMAX_M_S, VMIN_M_S
 from railhopf.analysis.critical import critical_speed, modes, parse_sweep, root_locus, sweep
 from railhopf.cli._common import (MAX_POINTS, check_count, checks_outputs, emit_json, interrupted_exit, model_options,
-                                  progress_bar, quantity_table, reports_errors, resolve_model, scheduler_option,
+                                  check_resume, progress_bar, quantity_table, report_resumed, reports_errors,
+                                  resolve_model, resume_option, scheduler_option,
                                   workers_option, yes_option)
 from railhopf.analysis.quantities import SAMPLE_CPU_S
 from railhopf.errors import InputError
@@ -37,9 +38,7 @@ from railhopf.store import STORE_NAME
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Nonlinear --sweep: directory for sweep.csv, sweep.json, sweep.png and the result store "
                    "results.sqlite (every finished value, written at once).")
-@click.option("--resume", is_flag=True,
-              help="Nonlinear --sweep: keep the finished values of the store in --out (the same study) and compute "
-                   "only the missing ones.")
+@resume_option("values (nonlinear --sweep)")
 @click.option("--plot", "plot", type=click.Path(dir_okay=False), default=None,
               help="Plot (.png, .pdf or .svg): root locus (or the sweep).")
 @click.option("--modes", "show_modes", is_flag=True,
@@ -58,8 +57,7 @@ def critical(model, params, overrides, vmin, vmax, scan_step, sweep_spec, quanti
     plugin, pset = resolve_model(model, params, overrides)
     if (quantity != "linear" or out or resume) and not sweep_spec:
         raise InputError("--quantity, --out and --resume are options of --sweep")
-    if resume and not out:
-        raise InputError("--resume needs --out (the directory of the result store)")
+    check_resume(resume, out)
     if show_modes:
         ms = modes(plugin, pset, speed, count, vmin, vmax)
         if as_json:
@@ -80,9 +78,8 @@ def critical(model, params, overrides, vmin, vmax, scan_step, sweep_spec, quanti
             task = bar.add_task(f"sweep {key}", total=len(values))
             sw = sweep(plugin, pset, key, values, vmin, vmax, scan_step, progress=lambda: bar.advance(task), executor=ex,
                        quantity=quantity, store=out, resume=resume, sample_cpu_s=sample_cpu)
-        if sw.store and sw.store["from_store"]:
-            click.echo(f"resumed: {sw.store['from_store']} of {sw.store['runs']} values from {Path(out) / STORE_NAME}, "
-                       f"{sw.store['computed']} computed", err=True)
+        if sw.store:
+            report_resumed("values", sw.store["from_store"], sw.store["runs"], out)
         title = f"{plugin.name} ({pset.name})"
         if plot and sw.values.size:
             from railhopf.plotting import sweep_figure

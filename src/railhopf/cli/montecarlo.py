@@ -12,13 +12,12 @@ from rich.table import Table
 from railhopf.analysis._common import VMAX_M_S, VMIN_M_S, WORKERS
 from railhopf.analysis.montecarlo import monte_carlo
 from railhopf.analysis.quantities import INDEX_PREFIX, SAMPLE_CPU_S, check_quantity, unit_of
-from railhopf.cli._common import (check_count, checks_outputs, emit_json, interrupted_exit, model_options,
-                                  progress_bar, reports_errors, resolve_model, scheduler_option, track_run,
-                                  track_run_options, yes_option)
+from railhopf.cli._common import (check_count, check_resume, checks_outputs, emit_json, interrupted_exit,
+                                  model_options, progress_bar, report_resumed, reports_errors, resolve_model,
+                                  resume_option, scheduler_option, track_run, track_run_options, yes_option)
 
 #: More samples than this need --yes (hours of computing).
 MAX_SAMPLES = 1_000_000
-from railhopf.errors import InputError
 from railhopf.executors import make_executor
 from railhopf.io import CsvStream, save_figure, write_csv, write_json
 from railhopf.store import STORE_NAME
@@ -50,8 +49,7 @@ from railhopf.models.parameters import parse_assignments
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Directory for samples.csv, summary.json, histogram.png, scatter.png and the result store "
                    "results.sqlite (every finished task, written at once).")
-@click.option("--resume", is_flag=True,
-              help="Keep the finished tasks of the store in --out (the same study) and compute only the missing ones.")
+@resume_option("samples")
 @yes_option
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document.")
 @reports_errors
@@ -65,8 +63,7 @@ def montecarlo(model, params, overrides, samples, sigma, vary, sigma_for, seed, 
     run = track_run(quantity, plugin, pset, run_speed, run_track, run_seed, run_band, run_distance)
     names = [v.strip() for v in vary.split(",") if v.strip()]
     check_count(samples, MAX_SAMPLES, "--samples", yes)
-    if resume and not out:
-        raise InputError("--resume needs --out (the directory of the result store)")
+    check_resume(resume, out)
     outdir = Path(out) if out else None
     stream: list[CsvStream] = []
     header = names + _columns(quantity)
@@ -105,9 +102,8 @@ def montecarlo(model, params, overrides, samples, sigma, vary, sigma_for, seed, 
     doc = mc.to_dict()
     for warning in mc.warnings:
         click.echo(f"warning: {warning}", err=True)
-    if outdir and mc.store and mc.store["from_store"]:
-        click.echo(f"resumed: {mc.store['from_store']} of {mc.store['samples']} samples from {outdir / STORE_NAME}, "
-                   f"{mc.store['computed']} computed", err=True)
+    if outdir and mc.store:
+        report_resumed("samples", mc.store["from_store"], mc.store["samples"], out)
     if outdir:
         write_json(outdir / "summary.json", doc)
     if outdir and not mc.interrupted:  # interrupted: stop within a second, without the figures

@@ -9,8 +9,9 @@ import click
 from rich.table import Table
 
 from railhopf.analysis.response import INDEX_NAMES, responses
-from railhopf.cli._common import (checks_outputs, console, emit_json, interrupted_exit, model_options, progress_bar,
-                                  reports_errors, resolve_model, scheduler_option)
+from railhopf.cli._common import (check_resume, checks_outputs, console, emit_json, interrupted_exit, model_options,
+                                  progress_bar, report_resumed, reports_errors, resolve_model, resume_option,
+                                  scheduler_option)
 from railhopf.errors import InputError
 from railhopf.executors import make_executor
 from railhopf.io import save_figure, write_csv, write_json
@@ -55,8 +56,7 @@ def parse_speeds(text: str) -> list[float]:
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Directory for response.csv, response.json (and history.csv) and the result store results.sqlite "
                    "(every finished speed, written at once).")
-@click.option("--resume", is_flag=True,
-              help="Keep the finished speeds of the store in --out (the same study) and run only the missing ones.")
+@resume_option("speeds")
 @click.option("--plot", "plot_dir", type=click.Path(file_okay=False), default=None,
               help="Directory for one figure per index against speed (<index>.png).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document.")
@@ -90,19 +90,15 @@ def response_command(model, params, overrides, track_spec, seed, wavelengths, sp
             ctx = click.get_current_context()
             ctx.meta["railhopf.contact"] = c
             variants.append(resolve_model(model, p, overrides))
-    if resume and not out:
-        raise InputError("--resume needs --out (the directory of the result store)")
+    check_resume(resume, out)
     with make_executor(scheduler, workers) as ex, progress_bar(not as_json) as bar:
         task = bar.add_task("speeds", total=len(speed_list) * len(variants))
         results = responses([ps for _, ps in variants], variants[0][0].name, track=trk,
                             spectrum=spectrum or "german-high", seed=seed, wavelengths=band, speeds=speed_list,
                             distance=distance, executor=ex, progress=lambda n: bar.advance(task, n),
                             history_speed=history_speed, nonlinear_critical_speed=vn, store=out, resume=resume)
-    kept = sum(r.from_store or 0 for r in results)
-    if kept:
-        total = sum(len(r.speeds) for r in results)
-        click.echo(f"resumed: {kept} of {total} speeds from {Path(out) / STORE_NAME}, {total - kept} computed",
-                   err=True)
+    if out:
+        report_resumed("speeds", sum(r.from_store or 0 for r in results), sum(len(r.speeds) for r in results), out)
     header = ["parameter_set", "contact", "speed_m_s", "status"] + [f"{n}{s}" for n in INDEX_NAMES
                                                                      for s in ("", "_normalised")]
     rows = [[r.parameter_set, r.contact, s.speed_m_s, s.status]

@@ -11,8 +11,9 @@ from rich.table import Table
 from railhopf.analysis._common import VMAX_M_S, VMIN_M_S, WORKERS
 from railhopf.analysis.quantities import INDEX_PREFIX, check_quantity, unit_of
 from railhopf.analysis.sensitivity import METHODS, sensitivity
-from railhopf.cli._common import (checks_outputs, emit_json, model_options, progress_bar, reports_errors,
-                                  resolve_model, scheduler_option, track_run, track_run_options)
+from railhopf.cli._common import (check_resume, checks_outputs, emit_json, model_options, progress_bar,
+                                  report_resumed, reports_errors, resolve_model, resume_option, scheduler_option,
+                                  track_run, track_run_options)
 from railhopf.errors import InputError
 from railhopf.executors import make_executor
 from railhopf.io import save_figure, write_csv, write_json
@@ -59,8 +60,7 @@ def _parse_bounds(items: tuple[str, ...]) -> dict[str, tuple[float, float]]:
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Directory for indices.json, runs.csv, indices.png and the result store results.sqlite (every "
                    "finished run, written at once).")
-@click.option("--resume", is_flag=True,
-              help="Keep the finished runs of the store in --out (the same study) and compute only the missing ones.")
+@resume_option("runs")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document.")
 @reports_errors
 @checks_outputs(dirs={"out": ("indices.json", "runs.csv", "indices.png", STORE_NAME)})
@@ -73,8 +73,7 @@ def sensitivity_command(model, params, overrides, method, vary, sigma, bounds, s
     run = track_run(quantity, plugin, pset, run_speed, run_track, run_seed, run_band, run_distance)
     names = [v.strip() for v in vary.split(",") if v.strip()]
     b = _parse_bounds(bounds)
-    if resume and not out:
-        raise InputError("--resume needs --out (the directory of the result store)")
+    check_resume(resume, out)
     outdir = Path(out) if out else None
     try:
         with make_executor(scheduler, workers) as ex, progress_bar(not as_json) as bar:
@@ -91,10 +90,8 @@ def sensitivity_command(model, params, overrides, method, vary, sigma, bounds, s
                            "--resume to compute only the others", err=True)
         raise
     doc = result.to_dict()
-    if outdir and result.store_counts and result.store_counts["from_store"]:
-        c = result.store_counts
-        click.echo(f"resumed: {c['from_store']} of {c['runs']} runs from {outdir / STORE_NAME}, {c['computed']} "
-                   "computed", err=True)
+    if outdir and result.store_counts:
+        report_resumed("runs", result.store_counts["from_store"], result.store_counts["runs"], out)
     if out:
         from railhopf.plotting import sensitivity_figure
 
