@@ -4,6 +4,8 @@ site_description: Railway vehicle hunting stability, open and scriptable
 docs_dir: docs
 site_dir: site
 strict: true
+hooks:
+  - docs/hooks/commands.py
 theme:
   name: material
   features: [navigation.sections, navigation.top, search.highlight, content.code.copy]
@@ -39,20 +41,44 @@ markdown_extensions:
 nav:
   - Home (the README tour): index.md
   - Commands:
-      - Every command and its JSON: cli.md
+      - Commands and JSON: cli.md
+      - railhopf models: commands/models.md
+      - railhopf critical: commands/critical.md
+      - railhopf normal-form: commands/normal-form.md
+      - railhopf simulate: commands/simulate.md
+      - railhopf montecarlo: commands/montecarlo.md
+      - railhopf ramp: commands/ramp.md
+      - railhopf ramp-continuous: commands/ramp-continuous.md
+      - railhopf contact: commands/contact.md
+      - railhopf conicity: commands/conicity.md
+      - railhopf compare: commands/compare.md
+      - railhopf track: commands/track.md
+      - railhopf profile: commands/profile.md
+      - railhopf continue: commands/continue.md
+      - railhopf sensitivity: commands/sensitivity.md
+      - railhopf response: commands/response.md
+      - railhopf creep: commands/creep.md
+      - railhopf vehicle: commands/vehicle.md
+      - railhopf joint: commands/joint.md
+      - railhopf report: commands/report.md
+  - Guides:
       - Stability report: report.md
       - Speed ramps: ramp.md
       - Periodic orbits: continuation.md
       - Contact geometry: contact.md
+      - Creep laws: creep.md
+      - Vehicles as data: vehicles.md
       - Track irregularities: track.md
       - Running indices: indices.md
       - Scaling out: scaling.md
+      - Performance: performance.md
   - Models:
       - srt6: models/srt6.md
       - rigid-bogie: models/rigid-bogie.md
       - cooperrider: models/cooperrider.md
       - car17: models/car17.md
       - wheelset: models/wheelset.md
+      - wheelset-vertical: models/wheelset-vertical.md
   - Python API:
       - Overview: api.md
       - railhopf.analysis: reference/analysis.md

@@ -45,3 +45,54 @@ def test_the_site_is_built_by_ci_strictly():
     ci = (ROOT / ".ci" / "run").read_text()
     assert "mkdocs build --strict" in ci
     assert "strict: true" in (ROOT / "mkdocs.yml").read_text()
+
+
+def _command_pages():
+    from railhopf.cli import main
+
+    return main, {name: ROOT / "docs" / "commands" / f"{name}.md" for name in main.commands}
+
+
+def test_every_command_has_its_own_page_in_the_site():
+    main, pages = _command_pages()
+    nav = (ROOT / "mkdocs.yml").read_text()
+    index = (ROOT / "docs" / "cli.md").read_text()
+    for name, page in pages.items():
+        assert page.exists(), f"no docs/commands/{name}.md"
+        assert f"<!-- railhopf-options {name} -->" in page.read_text(), name
+        assert f"commands/{name}.md" in nav and f"(commands/{name}.md)" in index, name
+    extra = {p.stem for p in (ROOT / "docs" / "commands").glob("*.md")} - set(pages)
+    assert not extra, f"pages of no command: {sorted(extra)}"
+
+
+def test_the_options_table_is_the_commands_own_help():
+    """The hook's table lists every option of every command and subcommand, with its help text."""
+    import importlib.util
+
+    import click
+
+    spec = importlib.util.spec_from_file_location("commands_hook", ROOT / "docs" / "hooks" / "commands.py")
+    hook = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(hook)
+    main, pages = _command_pages()
+
+    class Page:
+        class file:
+            src_path = "commands/x.md"
+
+    def flags(command, parent):
+        ctx = click.Context(command, parent=parent)
+        found = [(o, p.help) for p in command.params if isinstance(p, click.Option) for o in p.opts]
+        for sub in getattr(command, "commands", {}).values():
+            found += flags(sub, ctx)
+        return found
+
+    root = click.Context(main, info_name="railhopf")
+    for name, command in main.commands.items():
+        text = hook.on_page_markdown(f"<!-- railhopf-options {name} -->", Page, None, None)
+        for flag, help_text in flags(command, root):
+            assert flag in text, (name, flag)
+            if help_text:
+                assert hook._cell(help_text)[:40] in text, (name, flag)
+    with pytest.raises(click.ClickException, match="no command 'nosuch'"):
+        hook.on_page_markdown("<!-- railhopf-options nosuch -->", Page, None, None)

@@ -80,7 +80,7 @@ def parse_speeds(text: str) -> list[float]:
                       "plot_dir": lambda: tuple(f"{n}.png" for n in index_names())})
 def response_command(problems, track_spec, seed, wavelengths, speeds, distance, workers, scheduler,
                      compare, vn, history_speed, out, resume, plot_dir, allow_failures, yes, as_json):
-    """Ride, comfort, safety and wear indices against speed on an irregular track (docs/cli.md)."""
+    """Ride, comfort, safety and wear indices against speed on an irregular track (definitions: docs/indices.md)."""
     speed_list = parse_speeds(speeds)
     band = parse_band(wavelengths)
     check_engine(workers, scheduler, yes)

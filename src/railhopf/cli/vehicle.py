@@ -12,7 +12,7 @@ from railhopf.problem import Problem
 
 @click.group()
 def vehicle() -> None:
-    """Vehicle descriptions (docs/vehicles.md)."""
+    """Vehicle descriptions: what a description file makes (its schema: docs/vehicles.md)."""
 
 
 @vehicle.command("check")
