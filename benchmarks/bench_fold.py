@@ -1,10 +1,12 @@
-"""Benchmark of the nonlinear critical speed's fold method per sample (cooperrider, Kpx, Kpy, Csy at
-sigma 5 %, seed 1): the sample's continuation from the nominal orbit above the fold ending at its
-first fold (``stop_at_fold``, now) against the same continuation over all its points (before),
-in one run: the time of each, their ratio and the two folds (equal to the bit when the first fold
-is the lowest).
+"""Benchmark of the nonlinear critical speed per sample (cooperrider, Kpx, Kpy, Csy at sigma 5 %,
+seed 1, vmin 40, vmax 100 m/s), one core (RAILHOPF_THREADS=1, as in a study's worker): the direct
+fold solver (``railhopf.analysis.fold``, method "fold-direct") against the previous fold method
+(the continuation of the nominal orbit above the fold down to the sample's first fold, method
+"fold"), each through the study's ``sample`` on the same samples in one run: the time of each,
+their ratio, the samples' nonlinear critical speeds (the lower of the fold and the Hopf point) and
+folds, and their largest differences.
 
-Run: python benchmarks/bench_fold.py [SAMPLES]   (default 10; the nominal branch is continued first)
+Run: RAILHOPF_THREADS=1 python benchmarks/bench_fold.py [SAMPLES]   (default 10; the nominal branch first)
 """
 
 from __future__ import annotations
@@ -16,54 +18,51 @@ import time
 import numpy as np
 
 from railhopf import Problem
-from railhopf.errors import AnalysisError
-from railhopf.analysis import ContinuationOptions, FromOrbit, continue_orbits
-from railhopf.analysis.quantities import fold_start
+from railhopf.analysis.quantities import SampleStudy, sample, study_settings
 
 VARY = ("Kpx", "Kpy", "Csy")
 SIGMA = 0.05
 VMIN, VMAX = 40.0, 100.0
 
 
-def lowest_fold(problem: Problem, start: dict, stop_at_fold: bool) -> tuple[float, float]:
-    """(seconds, lowest fold [m/s] or NaN) of the fold method's continuation."""
-    t = time.perf_counter()
-    opts = ContinuationOptions(VMIN, VMAX, direction=-1, max_points=start["points"], ds=start["ds"],
-                               stop_at_fold=stop_at_fold)
-    try:
-        c = continue_orbits(problem, FromOrbit(start["speed"], np.array(start["x0"]), start["period"]), opts,
-                            keep_partial=False)
-        folds = [p.speed_m_s for p in c.points if p.type == "LP"]
-        value = min(folds) if folds else float("nan")
-    except (AnalysisError, ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:  # no orbit near the nominal one
-        print(f"    {type(exc).__name__}: {exc}")
-        value = float("nan")
-    return time.perf_counter() - t, value
-
-
 def main() -> None:
     samples = int(sys.argv[1]) if len(sys.argv) > 1 else 10
     nominal = Problem.of("cooperrider")
-    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores, "
+          f"RAILHOPF_THREADS={os.environ.get('RAILHOPF_THREADS', '(unset)')}")
     t = time.perf_counter()
-    start = fold_start(nominal, VMIN, VMAX)
+    settings = study_settings("nonlinear", nominal, VMIN, VMAX, 2.0, 1e-6)
+    start = settings["start"]
     assert start is not None, "the nominal branch has no fold"
-    print(f"nominal branch: {time.perf_counter() - t:.1f} s, lower fold {start['fold_m_s']:.4f} m/s, "
-          f"start orbit at {start['speed']:.3f} m/s")
+    print(f"nominal branch and the fold's Jacobian: {time.perf_counter() - t:.1f} s, lower fold "
+          f"{start['fold_m_s']:.6f} m/s")
+    previous = {**settings, "start": {k: v for k, v in start.items() if k != "fold"}}
     rng = np.random.default_rng(1)
-    before, now = [], []
-    for i in range(samples):
-        row = {n: nominal.values[n] * (1 + SIGMA * rng.standard_normal()) for n in VARY}
-        problem = nominal.with_values(row)
-        t_old, v_old = lowest_fold(problem, start, False)
-        t_new, v_new = lowest_fold(problem, start, True)
-        before.append(t_old)
-        now.append(t_new)
-        same = v_old == v_new or (np.isnan(v_old) and np.isnan(v_new))
-        print(f"  sample {i}: all points {t_old:6.2f} s, to the first fold {t_new:6.2f} s (ratio {t_old / t_new:.2f}); "
-              f"fold {v_old:.6f} / {v_new:.6f} m/s {'identical' if same else 'DIFFERENT'}")
-    print(f"total: {sum(before):.1f} s against {sum(now):.1f} s, ratio {sum(before) / sum(now):.2f} "
-          f"(load average {os.getloadavg()[0]:.1f})")
+    rows = np.array([[nominal.values[n] for n in VARY]]) * (
+        1 + SIGMA * rng.standard_normal((samples, len(VARY))))
+    t_new, t_old, dv, df, methods = [], [], [], [], {}
+    for i, row in enumerate(rows):
+        t0 = time.perf_counter()
+        new = sample(SampleStudy("nonlinear", nominal, VARY, settings), row)
+        t1 = time.perf_counter()
+        old = sample(SampleStudy("nonlinear", nominal, VARY, previous), row)
+        t2 = time.perf_counter()
+        t_new.append(t1 - t0)
+        t_old.append(t2 - t1)
+        m = new.info.get("method")
+        methods[m] = methods.get(m, 0) + 1
+        dv.append(abs(new.value - old.value))
+        fn, fo = new.info.get("fold_m_s", np.nan), old.info.get("fold_m_s", np.nan)
+        df.append(abs(fn - fo))
+        print(f"  sample {i}: direct {t_new[-1]:5.2f} s ({m}), previous {t_old[-1]:5.2f} s ({old.info.get('method')}), "
+              f"value {new.value:.6f} / {old.value:.6f} m/s, fold {fn:.6f} / {fo:.6f} m/s, "
+              f"differences {dv[-1]:.1e} / {df[-1]:.1e}", flush=True)
+    n = len(rows)
+    print(f"{n} samples: direct {sum(t_new):.1f} s ({sum(t_new) / n:.3f} s per sample, largest {max(t_new):.2f} s), "
+          f"previous {sum(t_old):.1f} s ({sum(t_old) / n:.3f} s per sample), ratio {sum(t_old) / sum(t_new):.2f}")
+    print(f"  methods {methods}; largest difference of the values {np.nanmax(dv):.2e} m/s, of the folds "
+          f"{np.nanmax(df):.2e} m/s (folds compared: {int(np.isfinite(df).sum())}); "
+          f"load average {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

@@ -321,6 +321,7 @@ def fold_start(problem: Problem, vmin: float, vmax: float) -> dict | None:
     (each sample then continues its own branch from its Hopf point), also where the nominal Hopf
     point has no branch to continue (degenerate or undetermined: each sample then falls back on its
     down ramp)."""
+    from railhopf.analysis.fold import fold_guess
     from railhopf.analysis.periodic import ContinuationOptions, FromHopf, continue_orbits
 
     raise_if_signalled()
@@ -341,7 +342,8 @@ def fold_start(problem: Problem, vmin: float, vmax: float) -> dict | None:
         return None
     j = int(cand[np.argmin(np.abs(b.speed_m_s[cand] - target))])
     return {"speed": float(b.speed_m_s[j]), "x0": [float(v) for v in b.x0[j]], "period": float(b.period_s[j]),
-            "fold_m_s": float(fold.speed_m_s), "points": FOLD_POINTS, "ds": FOLD_DS}
+            "fold_m_s": float(fold.speed_m_s), "points": FOLD_POINTS, "ds": FOLD_DS,
+            "fold": fold_guess(problem, fold, c.coordinate)}
 
 
 @contextmanager
@@ -398,12 +400,20 @@ def _nonlinear_sample(problem: Problem, s: Mapping) -> SampleResult:
 
 
 def _nonlinear(problem: Problem, s: Mapping, hopf: float) -> SampleResult:
+    from railhopf.analysis.fold import fold_point
     from railhopf.analysis.periodic import ContinuationOptions, FromHopf, FromOrbit, continue_orbits
     from railhopf.analysis.ramp import RampOptions, ramp
 
     info: dict[str, Any] = {"linear_m_s": hopf}
     start = s.get("start")
     budget = s.get("cpu_s", SAMPLE_CPU_S)
+    if start and start.get("fold"):
+        with cpu_limit(budget):
+            direct = fold_point(problem, start["fold"])
+        if direct.status == "converged" and s["vmin"] <= direct.speed_m_s <= s["vmax"]:
+            return SampleResult(min(hopf, direct.speed_m_s),
+                                info={**info, "method": "fold-direct", "fold_m_s": direct.speed_m_s})
+        info["fold_direct"] = direct.message or f"fold at {direct.speed_m_s:.6g} m/s outside the speed range"
     if start:
         try:
             with cpu_limit(budget):
