@@ -53,3 +53,37 @@ def test_a_sample_records_the_direct_method_and_falls_back_where_it_fails(start)
                   np.array([plain.values["cd3"]]))
     assert fell.info["method"] == "continuation" and fell.info["fold_direct"]
     assert fell.value == pytest.approx(fell.info["linear_m_s"], abs=2e-3)
+
+
+@pytest.mark.slow  # about 10 minutes: the nominal branch, then 100 samples by both methods
+def test_cooperrider_direct_folds_equal_the_continuations_on_100_samples():
+    """Issue 30: the direct fold against the previous fold method (the continuation of the nominal
+    orbit down to the sample's first fold) on 100 samples at sigma 5 %. Where the direct fold lies
+    more than 1e-4 m/s below the continuation's, an orbit exists between the two (periodic_orbit at
+    fixed speed from the direct fold's orbit): the continuation's location is then the coarser one."""
+    from railhopf.analysis import OrbitOptions, FromOrbit, periodic_orbit
+    from railhopf.analysis.quantities import study_settings
+    from railhopf.analysis.fold import fold_point
+
+    vary = ("Kpx", "Kpy", "Csy")
+    nominal = Problem.of("cooperrider")
+    settings = study_settings("nonlinear", nominal, 40.0, 100.0, 2.0, 1e-6)
+    previous = {**settings, "start": {k: v for k, v in settings["start"].items() if k != "fold"}}
+    rows = np.array([[nominal.values[n] for n in vary]]) * (1 + 0.05 * np.random.default_rng(1).standard_normal((100, 3)))
+    methods, below = [], 0
+    for row in rows:
+        new = sample(SampleStudy("nonlinear", nominal, vary, settings), row)
+        old = sample(SampleStudy("nonlinear", nominal, vary, previous), row)
+        methods.append(new.info["method"])
+        fn, fo = new.info.get("fold_m_s"), old.info.get("fold_m_s")
+        if fn is not None and fo is not None and fn < fo - 1e-4:
+            below += 1
+            f = fold_point(SampleStudy("nonlinear", nominal, vary, settings).at(row), settings["start"]["fold"])
+            orbit = periodic_orbit(SampleStudy("nonlinear", nominal, vary, settings).at(row),
+                                   FromOrbit(0.5 * (fn + fo), f.x0, f.period_s), OrbitOptions(coordinate=nominal.plugin.states[int(settings["start"]["fold"]["k"])]))
+            assert orbit.status == "converged" and orbit.amplitude > 1e-4
+            continue
+        assert new.value == pytest.approx(old.value, abs=1e-4)
+        if fn is not None and fo is not None:
+            assert fn == pytest.approx(fo, abs=1e-4)
+    assert methods.count("fold-direct") >= 95 and below <= 10

@@ -4,11 +4,14 @@
 * ``nonlinear``: the nonlinear critical speed [m/s], the lowest speed with a periodic orbit
   (hunting), from the continuation of periodic orbits (:func:`~railhopf.analysis.periodic.continue_orbits`,
   its ``nonlinear_critical_speed_m_s``) where it completes, otherwise a down ramp
-  (:func:`~railhopf.analysis.ramp.ramp`). With a ``start`` orbit (the nominal parameters' orbit
-  just above their lowest fold, :func:`fold_start`) each sample continues that orbit down through
-  its own fold in a few points instead of the whole branch from the Hopf point, ending at that
-  fold (``stop_at_fold``); the value is the lower of that fold and the sample's Hopf point. The method of every sample is recorded
-  (``fold``, ``continuation``, ``ramp``) with its linear critical speed, so that a sample whose
+  (:func:`~railhopf.analysis.ramp.ramp`). With a ``start`` (the nominal parameters' lowest fold,
+  :func:`fold_start`) each sample first solves for its own fold directly from the nominal fold's
+  orbit and Jacobian (:func:`~railhopf.analysis.fold.fold_point`, method ``fold-direct``); where
+  that fails, it continues the nominal orbit just above the fold down through its own fold in a
+  few points, ending at that fold (``stop_at_fold``, method ``fold``); the value is the lower of
+  that fold and the sample's Hopf point. The method of every sample is recorded
+  (``fold-direct``, ``fold``, ``continuation``, ``ramp``; with the direct method's message where
+  it failed) with its linear critical speed, so that a sample whose
   nonlinear critical speed lies below the linear one (a subcritical sample) is counted.
 * ``hopf-type``: the sign of the first Lyapunov coefficient (or of the non-smooth c2) at the Hopf
   point, from :func:`~railhopf.analysis.normal_form.normal_form`: +1 subcritical, -1
@@ -317,7 +320,8 @@ def _index_sample(name: str, problem: Problem, settings: Mapping) -> SampleResul
 def fold_start(problem: Problem, vmin: float, vmax: float) -> dict | None:
     """The start orbit of :func:`sample`'s fold method from the nominal parameters' continuation
     from the Hopf point: the orbit on the branch just beyond its lowest fold (LP), on the side away
-    from the fold, as {"speed", "x0", "period", "fold_m_s", "points", "ds"}; None without a fold
+    from the fold, as {"speed", "x0", "period", "fold_m_s", "points", "ds", "fold"} ("fold": the
+    direct solver's start at the fold, :func:`~railhopf.analysis.fold.fold_guess`); None without a fold
     (each sample then continues its own branch from its Hopf point), also where the nominal Hopf
     point has no branch to continue (degenerate or undetermined: each sample then falls back on its
     down ramp)."""
