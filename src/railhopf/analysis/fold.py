@@ -5,11 +5,11 @@ regular curve in the orbit's amplitude a = x0[k] (the coordinate's extremum on t
 the lowest fold of a branch is a minimum of V(a). For a given a, the single-shooting equations
 phi(x0, T; V) - x0 = 0 and the phase condition x0[v] = 0, bordered by the amplitude row
 x0[k] - a = 0, are n + 2 equations in (x0, T, V) whose Jacobian is regular at the fold (the speed
-column fills the null direction of the orbit's own Jacobian). They are solved by the chord method
-on the Jacobian of a nearby fold (the nominal parameters', :func:`fold_guess`: one kernel shooting
-derivative for the whole study), refreshed by one shooting derivative at the current orbit when the
-chord contracts slowly, so that a solve costs residuals (one kernel integration each) rather than
-derivatives. The minimum of V(a) is located by Brent's method (parabolic steps with golden-section
+column fills the null direction of the orbit's own Jacobian). They are solved by a quasi-Newton
+method that starts from the Jacobian of a nearby fold (the nominal parameters', :func:`fold_guess`:
+one kernel shooting derivative for the whole study), improves it by Broyden's rank-one update after
+every step, and replaces it by one shooting derivative at the current orbit when the residual falls
+slowly, so that a solve costs residuals (one kernel integration each) rather than derivatives. The minimum of V(a) is located by Brent's method (parabolic steps with golden-section
 safeguards, Brent 1973, ch. 5) on those solves; since V is stationary there, an error da in the amplitude moves the fold
 speed by O(da^2) only. The result is the fold's speed, orbit and period, or status "failed" with a
 message (a caller falls back on the continuation).
@@ -42,10 +42,10 @@ AMPLITUDE_STEP = 0.005
 FOLD_NEWTON_TOL = 1e-8
 #: A minimum farther than this fraction of the guess's amplitude from it is not the guess's fold.
 MAX_AMPLITUDE_CHANGE = 0.5
-#: Chord iterations per amplitude at most; the chord's matrix is refreshed (once per solve) when the
-#: residual falls by less than CHORD_RATE per iteration.
+#: Quasi-Newton iterations per amplitude at most; the matrix is replaced by a shooting derivative
+#: (once per solve) when the residual falls by less than CHORD_RATE per iteration.
 CHORD_MAX_ITER = 30
-CHORD_RATE = 0.3
+CHORD_RATE = 0.6
 
 
 @dataclass(frozen=True)
@@ -102,55 +102,64 @@ def _bordered(J: np.ndarray, k: int) -> np.ndarray:
 
 
 class _Solver:
-    """Orbit solves at given amplitudes by the chord method on a bordered Jacobian (scaled variables)."""
+    """Orbit solves at given amplitudes by a quasi-Newton method on the bordered Jacobian (scaled
+    variables): the nominal fold's matrix, improved by Broyden's rank-one update after every step
+    (kept from one solve to the next) and replaced by one shooting derivative at the current orbit
+    when the residual still falls too slowly."""
 
     def __init__(self, prob: ShootingProblem, guess: dict, opts: FoldOptions):
         self.prob, self.opts, self.k = prob, opts, int(guess["k"])
         self.s = np.asarray(guess["scale"], float)
         n = prob.n
         self.rs = np.concatenate([self.s[:n], [self.s[prob.v], self.s[self.k]]])
-        self._factor(np.asarray(guess["jacobian"], float))
+        self._factor(self._scaled(np.asarray(guess["jacobian"], float)))
         self.residuals = self.jacobians = 0
-        self.refreshed = False
 
-    def _factor(self, A: np.ndarray) -> None:
-        self.lu = scipy.linalg.lu_factor(A * self.s[None, :] / self.rs[:, None])
+    def _scaled(self, A: np.ndarray) -> np.ndarray:
+        return A * self.s[None, :] / self.rs[:, None]
+
+    def _factor(self, B: np.ndarray) -> None:
+        self.B = B
+        self.lu = scipy.linalg.lu_factor(B)
 
     def _residual(self, y: np.ndarray, a: float) -> np.ndarray:
         self.residuals += 1
-        return np.append(self.prob.residual(y), y[self.k] - a) / self.rs
+        r = np.append(self.prob.residual(y), y[self.k] - a) / self.rs
+        if not np.all(np.isfinite(r)):
+            raise ArithmeticError("non-finite residual")
+        return r
 
     def refresh(self, y: np.ndarray) -> None:
-        """The chord's matrix from one shooting derivative at y."""
+        """The matrix from one shooting derivative at y."""
         _, J, _ = self.prob.jacobian(y, self.s)
         self.jacobians += 1
-        self.refreshed = True
-        self._factor(_bordered(J, self.k))
+        self._factor(self._scaled(_bordered(J, self.k)))
 
     def solve(self, y: np.ndarray, a: float) -> np.ndarray:
         """The orbit at amplitude a from the guess y (x0, T, V); raises ArithmeticError if it does not converge."""
         y = y.copy()
         y[self.k] = a
-        last = np.inf
-        fresh = False
+        r = self._residual(y, a)
+        last, fresh = np.inf, False
         for _ in range(CHORD_MAX_ITER):
-            r = self._residual(y, a)
             norm = float(np.max(np.abs(r)))
-            if not np.isfinite(norm):
-                raise ArithmeticError("non-finite residual")
             if norm < self.opts.tol:
                 return y
             if norm > CHORD_RATE * last and not fresh:
                 self.refresh(y)  # slow contraction: the matrix at this orbit
                 fresh = True
             elif norm > last:
-                raise ArithmeticError(f"the chord diverges (residual {norm:.3g})")
+                raise ArithmeticError(f"the quasi-Newton iteration diverges (residual {norm:.3g})")
             last = norm
-            y = y - scipy.linalg.lu_solve(self.lu, r) * self.s
-        raise ArithmeticError(f"no orbit in {CHORD_MAX_ITER} chord iterations (residual {last:.3g})")
+            dz = -scipy.linalg.lu_solve(self.lu, r)
+            y = y + dz * self.s
+            r = self._residual(y, a)
+            # Broyden: B dz = -r_old, so the secant condition B' dz = r - r_old adds r dz^T / |dz|^2
+            self._factor(self.B + np.outer(r, dz) / float(dz @ dz))
+        raise ArithmeticError(f"no orbit in {CHORD_MAX_ITER} iterations (residual {last:.3g})")
 
     def tangent(self) -> np.ndarray:
-        """d(x0, T, V)/da of the chord's matrix (a predictor)."""
+        """d(x0, T, V)/da of the current matrix (a predictor)."""
         e = np.zeros(self.rs.size)
         e[-1] = 1.0 / self.rs[-1]
         return scipy.linalg.lu_solve(self.lu, e) * self.s
@@ -171,7 +180,7 @@ def fold_point(problem: Problem, guess: dict, opts: FoldOptions = FoldOptions())
     orbits: dict[float, np.ndarray] = {}
 
     def at(a: float, start: np.ndarray | None = None) -> float:
-        """V(a) [m/s]: the orbit at amplitude a, from the nearest solved one along the chord's tangent."""
+        """V(a) [m/s]: the orbit at amplitude a, from the nearest solved one along the matrix's tangent."""
         a = float(a)
         if start is None:
             near = min(orbits, key=lambda b: abs(b - a))
