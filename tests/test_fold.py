@@ -60,7 +60,8 @@ def test_cooperrider_direct_folds_equal_the_continuations_on_100_samples():
     """Issue 30: the direct fold against the previous fold method (the continuation of the nominal
     orbit down to the sample's first fold) on 100 samples at sigma 5 %. Where the direct fold lies
     more than 1e-4 m/s below the continuation's, an orbit exists between the two (periodic_orbit at
-    fixed speed from the direct fold's orbit): the continuation's location is then the coarser one."""
+    a fixed speed 1e-5 m/s above the direct fold or half-way, from the direct fold's orbit): the
+    continuation's location is then the coarser one."""
     from railhopf.analysis import OrbitOptions, FromOrbit, periodic_orbit
     from railhopf.analysis.quantities import study_settings
     from railhopf.analysis.fold import fold_point
@@ -78,10 +79,12 @@ def test_cooperrider_direct_folds_equal_the_continuations_on_100_samples():
         fn, fo = new.info.get("fold_m_s"), old.info.get("fold_m_s")
         if fn is not None and fo is not None and fn < fo - 1e-4:
             below += 1
-            f = fold_point(SampleStudy("nonlinear", nominal, vary, settings).at(row), settings["start"]["fold"])
-            orbit = periodic_orbit(SampleStudy("nonlinear", nominal, vary, settings).at(row),
-                                   FromOrbit(0.5 * (fn + fo), f.x0, f.period_s), OrbitOptions(coordinate=nominal.plugin.states[int(settings["start"]["fold"]["k"])]))
-            assert orbit.status == "converged" and orbit.amplitude > 1e-4
+            problem = SampleStudy("nonlinear", nominal, vary, settings).at(row)
+            f = fold_point(problem, settings["start"]["fold"])
+            coordinate = nominal.plugin.states[int(settings["start"]["fold"]["k"])]
+            orbits = [periodic_orbit(problem, FromOrbit(v, f.x0, f.period_s), OrbitOptions(coordinate=coordinate))
+                      for v in (fn + 1e-5, 0.5 * (fn + fo))]  # Newton at a fixed speed next to a fold may fail
+            assert any(o.status == "converged" and o.amplitude > 1e-4 for o in orbits)
             continue
         assert new.value == pytest.approx(old.value, abs=1e-4)
         if fn is not None and fo is not None:

@@ -54,7 +54,8 @@ def test_the_fold_method_gives_the_full_continuations_fold():
     plugin, pset = problem.plugin, problem.params
     start = fold_start(Problem.of(plugin, pset.with_values(plugin, SUBCRITICAL)), 40.0, 70.0)
     assert start is not None and start["fold_m_s"] == pytest.approx(53.513, abs=1e-3)
-    fold = _one("nonlinear", SUBCRITICAL, {**SETTINGS, "start": start}, factor=1.03)
+    continued = {k: v for k, v in start.items() if k != "fold"}  # without the direct solver's start
+    fold = _one("nonlinear", SUBCRITICAL, {**SETTINGS, "start": continued}, factor=1.03)
     full = _one("nonlinear", SUBCRITICAL, factor=1.03)
     assert fold.info["method"] == "fold" and full.info["method"] == "continuation"
     assert fold.value == pytest.approx(full.value, abs=1e-4) and abs(fold.value - 53.513) > 0.01  # it moved, identically
