@@ -43,9 +43,10 @@ FOLD_NEWTON_TOL = 1e-8
 #: A minimum farther than this fraction of the guess's amplitude from it is not the guess's fold.
 MAX_AMPLITUDE_CHANGE = 0.5
 #: Quasi-Newton iterations per amplitude at most; the matrix is replaced by a shooting derivative
-#: (once per solve) when the residual falls by less than CHORD_RATE per iteration.
+#: (at most MAX_REFRESH times per solve) when the residual falls by less than CHORD_RATE per iteration.
 CHORD_MAX_ITER = 30
 CHORD_RATE = 0.6
+MAX_REFRESH = 2
 
 
 @dataclass(frozen=True)
@@ -140,16 +141,16 @@ class _Solver:
         y = y.copy()
         y[self.k] = a
         r = self._residual(y, a)
-        last, fresh = np.inf, False
+        last, refreshes = np.inf, 0
         for _ in range(CHORD_MAX_ITER):
             norm = float(np.max(np.abs(r)))
             if norm < self.opts.tol:
                 return y
-            if norm > CHORD_RATE * last and not fresh:
-                self.refresh(y)  # slow contraction: the matrix at this orbit
-                fresh = True
-            elif norm > last:
-                raise ArithmeticError(f"the quasi-Newton iteration diverges (residual {norm:.3g})")
+            if norm > CHORD_RATE * last:
+                if refreshes == MAX_REFRESH:
+                    raise ArithmeticError(f"the quasi-Newton iteration stalls (residual {norm:.3g})")
+                self.refresh(y)  # slow contraction or a bad secant update: the matrix at this orbit
+                refreshes += 1
             last = norm
             dz = -scipy.linalg.lu_solve(self.lu, r)
             y = y + dz * self.s
