@@ -47,6 +47,12 @@ MAX_AMPLITUDE_CHANGE = 0.5
 CHORD_MAX_ITER = 30
 CHORD_RATE = 0.6
 MAX_REFRESH = 2
+#: Largest quasi-Newton step in scaled variables (the scales: the orbit's amplitude times 10, the
+#: period, 1 % of the speed); a longer step is shortened to it.
+MAX_STEP = 5.0
+#: The bracket search downhill from the guess: steps grow at most this factor, at most this many steps.
+BRACKET_GROWTH = 4.0
+BRACKET_STEPS = 12
 
 
 @dataclass(frozen=True)
@@ -153,6 +159,7 @@ class _Solver:
                 refreshes += 1
             last = norm
             dz = -scipy.linalg.lu_solve(self.lu, r)
+            dz *= min(1.0, MAX_STEP / float(np.max(np.abs(dz))))  # damped: never far beyond the scales
             y = y + dz * self.s
             r = self._residual(y, a)
             # Broyden: B dz = -r_old, so the secant condition B' dz = r - r_old adds r dz^T / |dz|^2
@@ -207,8 +214,13 @@ def fold_point(problem: Problem, guess: dict, opts: FoldOptions = FoldOptions())
 
 def _minimum(at: Any, a0: float, h: float, opts: FoldOptions) -> float:
     """The amplitude of the minimum of V(a) [m/s] by Brent's method (parabolic steps with golden-section
-    safeguards) from the bracket search downhill of (a0, a0 + h); raises ArithmeticError if it does not settle."""
-    r = scipy.optimize.minimize_scalar(at, bracket=(a0, a0 + h), method="brent",
+    safeguards) from the bracket search downhill of (a0, a0 + h); raises ArithmeticError if there is
+    no bracket or it does not settle."""
+    try:
+        bracket = scipy.optimize.bracket(at, a0, a0 + h, grow_limit=BRACKET_GROWTH, maxiter=BRACKET_STEPS)[:3]
+    except RuntimeError as exc:  # scipy's BracketError: V falls along the branch as far as it searched
+        raise ArithmeticError(f"no minimum of the speed within {BRACKET_STEPS} steps of the guess's amplitude") from exc
+    r = scipy.optimize.minimize_scalar(at, bracket=bracket, method="brent",
                                        options={"xtol": opts.amplitude_rtol, "maxiter": opts.max_solves})
     if not r.success:
         raise ArithmeticError(f"the fold's amplitude did not settle in {opts.max_solves} steps ({r.message})")
