@@ -3,6 +3,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -16,6 +18,48 @@
 
 namespace py = pybind11;
 using namespace railhopf::creep;
+
+namespace {
+
+using Rows = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A wheel's patches from rows of the kWheelColumns quantities (r, delta, contact, normal, a, b,
+// c11, c22, c23, c33), one row per patch.
+int fill_patches(const Rows& rows, const char* side, std::array<railhopf::contact::WheelContact, railhopf::contact::kMaxPatches>& out) {
+  using railhopf::contact::kMaxPatches;
+  using railhopf::contact::kWheelColumns;
+  if (rows.ndim() != 2 || rows.shape(1) != static_cast<py::ssize_t>(kWheelColumns) || rows.shape(0) < 1 ||
+      rows.shape(0) > kMaxPatches)
+    throw py::value_error(std::string("the ") + side + " wheel needs 1 to " + std::to_string(kMaxPatches) +
+                          " patches of " + std::to_string(kWheelColumns) + " quantities each");
+  for (py::ssize_t k = 0; k < rows.shape(0); ++k) {
+    railhopf::contact::unpack(rows.data(k, 0), out[k]);
+    for (py::ssize_t q = 0; q < rows.shape(1); ++q)
+      if (!std::isfinite(*rows.data(k, q)))
+        throw py::value_error(std::string("the ") + side + " wheel's patch " + std::to_string(k + 1) +
+                              " has a quantity that is not a number");
+  }
+  return static_cast<int>(rows.shape(0));
+}
+
+py::dict wheel_dict(const railhopf::WheelForces& w) {
+  py::dict d;
+  d["Fx_N"] = w.Fx, d["Fy_N"] = w.Fy, d["Mz_Nm"] = w.Mz, d["Ny_N"] = w.Ny, d["Nz_N"] = w.Nz, d["Fz_N"] = w.Fz;
+  d["Y_N"] = w.Y(), d["Q_N"] = w.Q(), d["wear_N"] = w.wear;
+  py::list patches;
+  for (int k = 0; k < w.patches; ++k) {
+    const railhopf::PatchForces& p = w.patch[k];
+    py::dict q;
+    q["Fx_N"] = p.Fx, q["Fs_N"] = p.Fy, q["Mz_Nm"] = p.Mz, q["xi_x"] = p.xi_x, q["xi_y"] = p.xi_y;
+    q["xi_sp_1_m"] = p.xi_sp, q["N_N"] = p.N, q["angle_rad"] = p.angle, q["position_m"] = p.position;
+    q["radius_m"] = p.radius;
+    patches.append(q);
+  }
+  d["patches"] = patches;
+  return d;
+}
+
+}  // namespace
 
 void register_creep(py::module_& m) {
   py::class_<Patch>(m, "CreepPatch",
@@ -100,6 +144,66 @@ void register_creep(py::module_& m) {
       "'polach') at creepages xi_x, xi_y [-] and xi_sp [1/m] (arrays of one length): an (n, 3) array. FASTSIM "
       "from its table, or on grid = (nx, ny); speed [m/s] for Polach's falling friction. Forces oppose the "
       "creepages (railhopf/creep.hpp).");
+  m.def(
+      "wheelset_patch_forces",
+      [](const Rows& left, const Rows& right, double roll, double r0, double speed, double yaw, double yaw_rate,
+         double lateral_velocity, double spin, bool free_rotation, double G, double mu, const std::string& law) {
+        Law l;
+        try {
+          l = law_named(law);
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        }
+        const auto positive = [](const char* what, double v, const char* unit) {
+          if (!(v > 0.0) || !std::isfinite(v))
+            throw py::value_error(std::string(what) + " = " + railhopf::number_text(v) + unit + " must be positive");
+        };
+        positive("speed", speed, " m/s");
+        positive("r0", r0, " m");
+        positive("shear modulus G", G, " Pa");
+        positive("friction coefficient mu", mu, "");
+        for (auto [what, v] : {std::pair{"yaw", yaw}, {"yaw rate", yaw_rate}, {"lateral velocity", lateral_velocity},
+                               {"spin", spin}, {"roll", roll}})
+          if (!std::isfinite(v)) throw py::value_error(std::string(what) + " = " + railhopf::number_text(v) + " is not a number");
+        railhopf::contact::ContactState c;
+        c.roll = roll;
+        c.left_patches = fill_patches(left, "left", c.left_patch);
+        c.right_patches = fill_patches(right, "right", c.right_patch);
+        c.left = c.left_patch[0], c.right = c.right_patch[0];
+        if (l != Law::linear && l != Law::she) {
+          // every law but the linear ones needs a loaded ellipse: refuse a zero semi-axis by name
+          for (int side = 0; side < 2; ++side)
+            for (int k = 0; k < (side == 0 ? c.left_patches : c.right_patches); ++k) {
+              const auto& w = side == 0 ? c.left_patch[k] : c.right_patch[k];
+              try {
+                check_input(railhopf::patch(w, G, mu), 0.0, 0.0, 0.0);
+              } catch (const std::invalid_argument& e) {
+                throw py::value_error(std::string(side == 0 ? "left" : "right") + " wheel, patch " +
+                                      std::to_string(k + 1) + ": " + e.what());
+              }
+            }
+        }
+        const railhopf::contact::FixedContact source(c, 1e-3);
+        railhopf::WheelsetForces w;
+        {
+          py::gil_scoped_release release;
+          w = railhopf::wheelset_forces(source, r0, speed, 0.0, lateral_velocity, yaw, yaw_rate, G, mu, l,
+                                        free_rotation ? railhopf::Spin::quasi_static : railhopf::Spin::dynamic, spin);
+        }
+        py::dict d;
+        d["Fy_N"] = w.Fy, d["Mz_Nm"] = w.Mz, d["spin_rad_s"] = w.spin, d["spin_torque_Nm"] = w.spin_torque;
+        d["left"] = wheel_dict(w.left), d["right"] = wheel_dict(w.right);
+        return d;
+      },
+      py::arg("left"), py::arg("right"), py::kw_only(), py::arg("roll"), py::arg("r0"), py::arg("speed"),
+      py::arg("yaw") = 0.0, py::arg("yaw_rate") = 0.0, py::arg("lateral_velocity") = 0.0, py::arg("spin") = 0.0,
+      py::arg("free_rotation") = false, py::arg("G"), py::arg("mu"), py::arg("law"),
+      "Wheel-rail forces of a wheelset whose wheels touch on the given patches (railhopf/wheelset.hpp, each patch's "
+      "creepages and forces, summed per wheel): left, right are (patches, 10) arrays of r, delta, contact, normal, "
+      "a, b, c11, c22, c23, c33 [SI] (one to three rows). roll [rad] (constant: no roll rate), r0 [m] the centred "
+      "radius, speed [m/s], yaw [rad], yaw_rate [rad/s], lateral_velocity [m/s], spin [rad/s] the rotation speed's "
+      "deviation from speed / r0 (or free_rotation: the quasi-static speed at which the longitudinal forces exert "
+      "no moment). A dict of the sums and, per wheel, each patch's forces in its contact plane.");
   m.def(
       "wheelset_forces_cost",
       [](std::shared_ptr<railhopf::contact::ContactSource> source, const std::string& law, long n, double y_max,

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,11 +22,22 @@
 
 namespace railhopf {
 
+// The forces of one contact patch: in its contact plane (as the creep law gives them), its
+// creepages and normal load.
+struct PatchForces {
+  double Fx = 0, Fy = 0, Mz = 0;        // creep forces [N] and spin moment [N m] in the patch's contact plane
+  double xi_x = 0, xi_y = 0, xi_sp = 0;  // creepages [-], [-], [1/m]
+  double N = 0;                          // normal load [N]
+  double angle = 0, position = 0, radius = 0;  // contact angle [rad], lateral position [m], rolling radius [m]
+};
+
 struct WheelForces {
   double Fx = 0, Fy = 0, Mz = 0;  // creep forces [N] and spin moment [N m] in the track frame
   double Ny = 0, Nz = 0;          // lateral and vertical components of the normal force [N]
   double Fz = 0;                  // vertical component of the lateral creep force (inclined contact plane) [N]
   double wear = 0;                // wear number T gamma = |Fx xi_x + Fy xi_y| in the contact plane [N]
+  int patches = 1;                // patches the sums are over (1: the equivalent contact)
+  std::array<PatchForces, contact::kMaxPatches> patch{};  // each patch's forces, patch[0 .. patches)
   double Y() const { return Fy + Ny; }  // guiding force: lateral component of the rail's force on the wheel [N]
   double Q() const { return Nz + Fz; }  // wheel load: its vertical component [N]
 };
@@ -109,39 +121,53 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
   WheelsetForces out;
   out.roll = rail ? roll + rail->c : roll;
   out.roll_rate = rail ? vroll + rail->vc : vroll;
-  contact::WheelContact w[2] = {c.left, c.right};
-  creep::Coefficients coefficients[2];
+  // Each wheel's patches: those the source keeps apart, or its equivalent contact as one patch.
+  constexpr int kP = contact::kMaxPatches;
+  contact::WheelContact w[2][kP];
+  int count[2];
+  creep::Coefficients coefficients[2][kP];
   for (int side = 0; side < 2; ++side) {
-    // Cubic splines overshoot next to a contact-point jump of a table (flange root, flank): a
-    // semi-axis interpolated below zero there is taken as zero (no creep coefficient).
-    w[side].a = std::max(w[side].a, 0.0);
-    w[side].b = std::max(w[side].b, 0.0);
-    coefficients[side] = w[side].creep_coefficients(G);
+    const int kept = side == 0 ? c.left_patches : c.right_patches;
+    count[side] = kept > 0 ? std::min(kept, kP) : 1;
+    for (int k = 0; k < count[side]; ++k) {
+      w[side][k] = kept > 0 ? (side == 0 ? c.left_patch[k] : c.right_patch[k]) : (side == 0 ? c.left : c.right);
+      // Cubic splines overshoot next to a contact-point jump of a table (flange root, flank): a
+      // semi-axis or load interpolated below zero there is taken as zero (no creep coefficient).
+      w[side][k].a = std::max(w[side][k].a, 0.0);
+      w[side][k].b = std::max(w[side][k].b, 0.0);
+      if (kept > 0) w[side][k].normal_force = std::max(w[side][k].normal_force, 0.0);
+      coefficients[side][k] = w[side][k].creep_coefficients(G);
+    }
   }
-  // Creep forces in each contact plane at rotation speed Omega [rad/s] (Gao, Li & True eq. 2 creepages:
-  // longitudinal, lateral in the contact plane, spin); their moment about the axle.
-  creep::Forces f[2];
-  double xi[2][2];  // longitudinal and lateral creepage of each wheel
-  double scale[2];  // saturated / linear force magnitude of each wheel
+  // Creep forces in each patch's contact plane at rotation speed Omega [rad/s] (Gao, Li & True eq. 2
+  // creepages: longitudinal, lateral in the contact plane, spin, each at the patch's own radius,
+  // angle and position); their moment about the axle.
+  creep::Forces f[2][kP];
+  double xi[2][kP][3];  // longitudinal, lateral and spin creepage of each patch
+  double scale[2][kP];  // saturated / linear force magnitude of each patch
   auto creep_forces = [&](double Omega) {
     double torque = 0.0;
     for (int side = 0; side < 2; ++side) {
-      const double s = side == 0 ? 1.0 : -1.0;      // left +, right -
-      const double arm = s * w[side].position;      // lateral distance of the contact point [m], > 0
-      const double ct = std::cos(w[side].angle), st = std::sin(w[side].angle);
-      const double xi_x = (V - s * arm * vpsi - w[side].radius * Omega) / V;
-      const double xi_y = (vy + w[side].radius * vroll - V * psi) / (V * ct);
-      const double xi_sp = (vpsi * ct - s * Omega * st) / V;
-      const creep::Forces lin = creep::kalker_linear(coefficients[side], xi_x, xi_y, xi_sp);
-      xi[side][0] = xi_x, xi[side][1] = xi_y;
-      if (law == creep::Law::she) f[side] = creep::shen_hedrick_elkins(lin, mu, w[side].normal_force);
-      else if (law == creep::Law::linear) f[side] = lin;
-      else f[side] = creep::forces(law, patch(w[side], G, mu), xi_x, xi_y, xi_sp, creep::LawOptions{false, {}, {}, V});
-      if (mode == Spin::quasi_static) {
-        const double F0 = std::hypot(lin.Fx, lin.Fy);
-        scale[side] = F0 > 0.0 ? std::hypot(f[side].Fx, f[side].Fy) / F0 : 1.0;
+      const double s = side == 0 ? 1.0 : -1.0;  // left +, right -
+      for (int k = 0; k < count[side]; ++k) {
+        const contact::WheelContact& p = w[side][k];
+        const double arm = s * p.position;  // lateral distance of the contact point [m], > 0
+        const double ct = std::cos(p.angle), st = std::sin(p.angle);
+        const double xi_x = (V - s * arm * vpsi - p.radius * Omega) / V;
+        const double xi_y = (vy + p.radius * vroll - V * psi) / (V * ct);
+        const double xi_sp = (vpsi * ct - s * Omega * st) / V;
+        const creep::Forces lin = creep::kalker_linear(coefficients[side][k], xi_x, xi_y, xi_sp);
+        xi[side][k][0] = xi_x, xi[side][k][1] = xi_y, xi[side][k][2] = xi_sp;
+        creep::Forces& fk = f[side][k];
+        if (law == creep::Law::she) fk = creep::shen_hedrick_elkins(lin, mu, p.normal_force);
+        else if (law == creep::Law::linear) fk = lin;
+        else fk = creep::forces(law, patch(p, G, mu), xi_x, xi_y, xi_sp, creep::LawOptions{false, {}, {}, V});
+        if (mode == Spin::quasi_static) {
+          const double F0 = std::hypot(lin.Fx, lin.Fy);
+          scale[side][k] = F0 > 0.0 ? std::hypot(fk.Fx, fk.Fy) / F0 : 1.0;
+        }
+        torque -= p.radius * fk.Fx;  // a force -x at the contact point, r below the axle, speeds it up
       }
-      torque -= w[side].radius * f[side].Fx;  // a force -x at the contact point, r below the axle, speeds it up
     }
     return torque;
   };
@@ -149,11 +175,12 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
   double torque = creep_forces(Omega);
   if (mode == Spin::quasi_static) {
     // The moment falls with Omega: a first step with the linear law's slope (dFx/dOmega = f33 r / V
-    // per wheel, times its saturation; exact for linear creep, whose moment is linear in Omega),
+    // per patch, times its saturation; exact for linear creep, whose moment is linear in Omega),
     // then secant steps, which converge fast also where saturation flattens the slope.
     double slope = 0.0;
     for (int side = 0; side < 2; ++side)
-      slope -= scale[side] * coefficients[side].f33 * w[side].radius * w[side].radius / V;
+      for (int k = 0; k < count[side]; ++k)
+        slope -= scale[side][k] * coefficients[side][k].f33 * w[side][k].radius * w[side][k].radius / V;
     for (int it = 0; it < 30 && slope < 0.0 && std::isfinite(slope); ++it) {
       const double step = -torque / slope;
       const double previous = torque;
@@ -167,23 +194,33 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
   out.spin_torque = torque;
   for (int side = 0; side < 2; ++side) {
     const double s = side == 0 ? 1.0 : -1.0;
-    const double arm = s * w[side].position;
-    const double tilt = w[side].angle;  // contact-plane inclination in the track frame
-    const double ct = std::cos(tilt), st = std::sin(tilt);
     WheelForces& wf = side == 0 ? out.left : out.right;
-    // To the track frame (Gao, Li & True eq. 8).
-    wf.Fx = f[side].Fx * cpsi - f[side].Fy * ct * spsi;
-    wf.Fy = f[side].Fx * spsi + f[side].Fy * ct * cpsi;
-    wf.Mz = f[side].Mz * ct;
-    // Normal force (Gao, Li & True eq. 1): the rail pushes the wheel towards the track centre.
-    wf.Ny = -s * w[side].normal_force * st;
-    wf.Nz = w[side].normal_force * ct;
-    // The lateral creep force acts along the inclined contact plane, direction (cos t, s sin t).
-    wf.Fz = s * f[side].Fy * st;
-    wf.wear = std::fabs(f[side].Fx * xi[side][0] + f[side].Fy * xi[side][1]);
-    out.Fy += wf.Fy + wf.Ny;
-    // Yaw moment: longitudinal forces at y = +-arm, lateral ones at x = -+arm psi (yawed contact).
-    out.Mz += -s * arm * wf.Fx + wf.Mz - s * arm * psi * (wf.Fy + wf.Ny);
+    wf.patches = count[side];
+    for (int k = 0; k < count[side]; ++k) {
+      const contact::WheelContact& p = w[side][k];
+      const creep::Forces& fk = f[side][k];
+      const double arm = s * p.position;
+      const double tilt = p.angle;  // contact-plane inclination in the track frame
+      const double ct = std::cos(tilt), st = std::sin(tilt);
+      // To the track frame (Gao, Li & True eq. 8).
+      const double Fx = fk.Fx * cpsi - fk.Fy * ct * spsi;
+      const double Fy = fk.Fx * spsi + fk.Fy * ct * cpsi;
+      wf.Fx += Fx;
+      wf.Fy += Fy;
+      wf.Mz += fk.Mz * ct;
+      // Normal force (Gao, Li & True eq. 1): the rail pushes the wheel towards the track centre.
+      const double Ny = -s * p.normal_force * st;
+      wf.Ny += Ny;
+      wf.Nz += p.normal_force * ct;
+      // The lateral creep force acts along the inclined contact plane, direction (cos t, s sin t).
+      wf.Fz += s * fk.Fy * st;
+      wf.wear += std::fabs(fk.Fx * xi[side][k][0] + fk.Fy * xi[side][k][1]);
+      wf.patch[k] = {fk.Fx, fk.Fy, fk.Mz, xi[side][k][0], xi[side][k][1], xi[side][k][2], p.normal_force,
+                     p.angle, p.position, p.radius};
+      out.Fy += Fy + Ny;
+      // Yaw moment: longitudinal forces at y = +-arm, lateral ones at x = -+arm psi (yawed contact).
+      out.Mz += -s * arm * Fx + fk.Mz * ct - s * arm * psi * (Fy + Ny);
+    }
   }
   if (rail) out.Fy -= (out.left.Q() + out.right.Q()) * std::sin(rail->c);
   return out;

@@ -23,6 +23,7 @@ from railhopf.cli.sensitivity import sensitivity_command
 from railhopf.cli.simulate import simulate
 from railhopf.cli.track import track
 from railhopf.cli.vehicle import vehicle
+from railhopf.cli.wheelset_forces import wheelset_forces_command
 
 __all__ = ["main"]
 
@@ -35,5 +36,5 @@ def main() -> None:
 
 for _command in (models, critical, normal_form, simulate, montecarlo, ramp_command, continuous_ramp_command, contact,
                  conicity, compare_command, track, profile, continue_command, sensitivity_command, response_command, creep,
-                 vehicle, joint, report_command):
+                 vehicle, joint, report_command, wheelset_forces_command):
     main.add_command(_command)

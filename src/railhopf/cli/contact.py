@@ -38,8 +38,12 @@ _PAIR_OPTIONS = [("--wheel", "wheel", "S1002"), ("--wheel-right", "wheel_right",
 _FLAGS = ["wheel_flip_lateral", "wheel_flip_vertical", "rail_flip_lateral", "rail_flip_vertical"]
 
 
-def pair_options(f: Callable) -> Callable:
-    """The options that define a wheelset on a track, its load and the displacement range."""
+#: The options of a table's displacement range and contact model (not of a single pose).
+TABLE_OPTIONS = ("ymax", "dy", "contact_model")
+
+
+def pair_options(f: Callable, skip: tuple[str, ...] = ()) -> Callable:
+    """The options that define a wheelset on a track, its load and the displacement range (less ``skip``)."""
     helps = {
         "wheel": "Wheel profile: S1002 or a file (mm; 0 at the tape circle, negative towards the flange, "
                  "height above the tape circle).",
@@ -63,6 +67,8 @@ def pair_options(f: Callable) -> Callable:
         f = click.option(f"--{flag.replace('_', '-')}", flag, is_flag=True,
                          help=f"Profile files: negate the {flag.split('_')[-1]} axis of the {flag.split('_')[0]}.")(f)
     for opt, name, default in reversed(_PAIR_OPTIONS):
+        if name in skip:
+            continue
         kind = click.Choice(["mm", "m"]) if name == "profile_units" else click.Choice(["elastic", "rigid"]) if (
             name == "contact_model") else click.Choice(FORMATS) if name == "profile_format" else (
             float if isinstance(default, float) or name in ("r0_right", "profile_smoothing") else str)
@@ -85,9 +91,17 @@ def table_from_options(params: dict, command: str) -> ContactTable:
     ymax, dy = params["ymax"], params["dy"]
     if np.isfinite(ymax) and ymax > 0:  # displacements() names a bad range
         check_steps(f"--dy {dy:g}", 2 * ymax, dy, "table rows", CONTACT_ROW_BYTES)
+    y = displacements(params["ymax"], params["dy"])
+    return build_table(pair_from_options(params), y, axle_load=params["axle_load"],
+                       shear_modulus=params["shear_modulus"], poisson_ratio=params["poisson"],
+                       contact_model=params["contact_model"], meta={"generated_by": _command_line(command, params)})
+
+
+def pair_from_options(params: dict) -> WheelRailPair:
+    """The wheel-rail pair the pair options describe (``params`` as click passes them)."""
     files = {"units": params["profile_units"], "format": params["profile_format"],
              "smoothing": params["profile_smoothing"]}
-    pair = WheelRailPair.from_specs(
+    return WheelRailPair.from_specs(
         params["wheel"], params["rail"], wheel_right=params["wheel_right"], rail_right=params["rail_right"],
         r0=params["r0"], r0_right=params["r0_right"], flange_back=params["flange_back"], gauge=params["gauge"],
         gauge_depth=params["gauge_depth"], cant=params["cant"],
@@ -95,10 +109,6 @@ def table_from_options(params: dict, command: str) -> ContactTable:
                        **files},
         rail_options={"flip_lateral": params["rail_flip_lateral"], "flip_vertical": params["rail_flip_vertical"],
                       **files})
-    y = displacements(params["ymax"], params["dy"])
-    return build_table(pair, y, axle_load=params["axle_load"], shear_modulus=params["shear_modulus"],
-                       poisson_ratio=params["poisson"], contact_model=params["contact_model"],
-                       meta={"generated_by": _command_line(command, params)})
 
 
 @click.command()

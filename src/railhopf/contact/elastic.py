@@ -65,7 +65,12 @@ from railhopf.contact.geometry import (ContactGeometry, SideContact, WheelRailPa
 from railhopf.contact.hertz import KALKER_RATIO_RANGE, hertz_approach, hertz_semi_axes, kalker_coefficients
 from railhopf.errors import AnalysisError, InputError
 
-__all__ = ["ElasticContact", "solve_elastic_contact", "PENETRATION_WINDOW"]
+__all__ = ["ElasticContact", "solve_elastic_contact", "PENETRATION_WINDOW", "PATCH_COLUMNS", "MAX_PATCHES"]
+
+#: The quantities of a contact patch, in the kernel's order (railhopf/contact/source.hpp).
+PATCH_COLUMNS = ("r", "delta", "contact", "normal", "a", "b", "c11", "c22", "c23", "c33")
+#: Most patches kept apart per wheel (the kernel's kMaxPatches).
+MAX_PATCHES = 3
 
 #: Largest vertical penetration [m] looked for; a load that needs more cannot be carried.
 PENETRATION_WINDOW = 1e-3
@@ -95,6 +100,12 @@ class ElasticContact:
         Per side: the share of the vertical load carried outside the most loaded region.
     clamped : int
         Rows whose equivalent axis ratio lay below Kalker's table (its edge values were used).
+    patch_contact : dict of str to dict of str to ndarray
+        Per side, the patches kept apart: arrays of shape (n, 3) (NaN where a row has fewer
+        patches) of the quantities of :data:`PATCH_COLUMNS` (``r``, ``delta``, ``contact``,
+        ``normal``, ``a``, ``b``, ``c11`` ... ``c33``, as the equivalent's) and ``u_wheel`` [m], in
+        the order of the wheel coordinate (tread first, flange last), and ``count`` (n,): the
+        patches of each row (the three most loaded if it has more).
     """
 
     geometry: ContactGeometry
@@ -103,6 +114,14 @@ class ElasticContact:
     patches: dict
     second_share: dict
     clamped: int
+    patch_contact: dict
+
+    def patch_rows(self, side: str, row: int) -> np.ndarray:
+        """The patches of ``side`` at ``row`` as a (patches, 10) array of :data:`PATCH_COLUMNS` (SI
+        units; the kernel's order, ``_core.wheelset_patch_forces``)."""
+        p = self.patch_contact[side]
+        count = int(p["count"][row])
+        return np.array([[p[q][row, k] for q in PATCH_COLUMNS] for k in range(count)])
 
     def two_point_ranges(self, share: float = 1e-3) -> list[dict]:
         """Displacement ranges where a wheel carries more than ``share`` of its load on a second patch.
@@ -206,16 +225,21 @@ class _Strips:
             full[wet] = part
         return tuple(out)
 
-    def curvature_ratio(self, lin: np.ndarray, square: np.ndarray) -> np.ndarray:
-        """Per row, the ratio ``B / A`` of the parabolic gap with the same depth and width as the
-        penetrated region (``lin``, ``square`` from :meth:`integrals`): for ``p = d - B s^2`` along
-        the tangent, ``int p ds = (4/3) d^(3/2) / sqrt(B)`` and ``int p^2 ds = (16/15) d^(5/2) /
-        sqrt(B)``. Integrals, so smooth in ``y``; a local curvature would be sampled at other points
-        of the rail at every displacement and make the stiffness of a conformal strip fall to zero."""
-        first = self.sum(lin * self.du)                          # int p_n ds = int p_v du
-        second = self.sum(square * self.cos * self.du)           # int p_n^2 ds
+    def curvature_ratio(self, lin: np.ndarray, square: np.ndarray, group: np.ndarray | None = None,
+                        groups: int | None = None) -> np.ndarray:
+        """Per row (or per ``group`` of intervals, ``groups`` of them), the ratio ``B / A`` of the
+        parabolic gap with the same depth and width as the penetrated region (``lin``, ``square``
+        from :meth:`integrals`): for ``p = d - B s^2`` along the tangent, ``int p ds = (4/3)
+        d^(3/2) / sqrt(B)`` and ``int p^2 ds = (16/15) d^(5/2) / sqrt(B)``. Integrals, so smooth in
+        ``y``; a local curvature would be sampled at other points of the rail at every displacement
+        and make the stiffness of a conformal strip fall to zero."""
+        def total(values: np.ndarray) -> np.ndarray:
+            return self.sum(values) if group is None else np.bincount(group, values, minlength=groups)
+
+        first = total(lin * self.du)                          # int p_n ds = int p_v du
+        second = total(square * self.cos * self.du)           # int p_n^2 ds
         with np.errstate(invalid="ignore", divide="ignore"):
-            a_mean = self.sum(lin * self.A) / self.sum(lin)
+            a_mean = total(lin * self.A) / total(lin)
             depth = 1.25 * second / first
             B = (16.0 / 9.0) * depth**3 / first**2
             beta = np.where(first > 0.0, B / a_mean, 1.0)
@@ -319,7 +343,7 @@ def solve_elastic_contact(pair: WheelRailPair, y: np.ndarray, *, axle_load: floa
         f"elastic contact did not converge at y = {y[i] * 1e3:.4f} mm"))
     _, _, z, strips = evaluate(roll, np.arange(n))
 
-    equivalents, mechanics, patches, second = [], {}, {}, {}
+    equivalents, mechanics, patches, second, patch_contact = [], {}, {}, {}, {}
     clamped = 0
     for label, st, sign in (("left", strips[0], 1.0), ("right", strips[1], -1.0)):
         lin, sq, _, _ = st.integrals(z)
@@ -356,5 +380,42 @@ def solve_elastic_contact(pair: WheelRailPair, y: np.ndarray, *, axle_load: floa
         largest = np.zeros(n)
         np.maximum.at(largest, region_row, region_load)
         second[label] = 1.0 - largest / n_cos
+        patch_contact[label] = _patches_apart(st, z, normal, area, np.where(on, region, region_row.size),
+                                              region_row, sign, poisson_ratio)
     geometry = ContactGeometry(pair, y, roll, z, equivalents[0], equivalents[1], [], rigid.rail_offset)
-    return ElasticContact(geometry, rigid, mechanics, patches, second, clamped)
+    return ElasticContact(geometry, rigid, mechanics, patches, second, clamped, patch_contact)
+
+
+def _patches_apart(st: _Strips, z: np.ndarray, normal: np.ndarray, area: np.ndarray, region: np.ndarray,
+                   region_row: np.ndarray, sign: float, poisson_ratio: float) -> dict:
+    """Each separate penetrated region of one side as a patch of its own (ElasticContact.patch_contact):
+    its resultant normal force and angle, its rolling radius, position and wheel coordinate weighted
+    by the normal force, its area ``pi a b`` with Hertz's axis ratio at its own curvature ratio, and
+    Kalker's coefficients of that ellipse (for a single region, the equivalent contact's values).
+    ``region``: the region of each interval (``region_row.size`` for the unloaded ones)."""
+    groups = region_row.size + 1
+
+    def total(values: np.ndarray) -> np.ndarray:
+        return np.bincount(region, values, minlength=groups)[:-1]
+
+    lin, _, square, _ = st.integrals(z)
+    grid, _, _, ratio_table = _hertz_factors(st.nu)
+    ratio = np.interp(np.log(st.curvature_ratio(lin, square, region, groups)[:-1]), grid, ratio_table)
+    n_sin, n_cos, load = total(normal * st.sin), total(normal * st.cos), total(normal)
+    ab = total(area) / np.pi
+    a, b = np.sqrt(ab * ratio), np.sqrt(ab / ratio)
+    c11, c22, c23, c33 = kalker_coefficients(a, b, poisson_ratio)
+    values = {"r": total(normal * st.radius) / load, "delta": np.arctan2(n_sin, n_cos),
+              "contact": sign * total(normal * st.position) / load, "normal": np.hypot(n_sin, n_cos), "a": a,
+              "b": b, "c11": c11, "c22": c22, "c23": c23, "c33": c33,
+              "u_wheel": total(normal * st.u_wheel) / load}
+    out = {q: np.full((st.n, MAX_PATCHES), np.nan) for q in values}
+    out["count"] = np.zeros(st.n, dtype=int)
+    for row in np.unique(region_row):
+        mine = np.flatnonzero(region_row == row)
+        kept = mine[np.argsort(-n_cos[mine], kind="stable")[:MAX_PATCHES]]     # the most loaded
+        kept = kept[np.argsort(-values["u_wheel"][kept], kind="stable")]         # tread first
+        out["count"][row] = kept.size
+        for q, v in values.items():
+            out[q][row, :kept.size] = v[kept]
+    return out

@@ -16,6 +16,7 @@
 // which the integrators report as a status.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -50,11 +51,20 @@ struct WheelContact {
   }
 };
 
-// Contact of a wheelset at lateral displacement y.
+// Most contact patches kept apart per wheel (tread, flange root, flange).
+inline constexpr int kMaxPatches = 3;
+
+// Contact of a wheelset at lateral displacement y. left and right are each wheel's equivalent
+// contact (the resultant of its patches); a source that keeps the patches apart also fills
+// left_patch[0 .. left_patches) and right_patch[0 .. right_patches) (each with its own position,
+// angle, rolling radius, normal load and ellipse; their loads sum to the equivalent's). With no
+// patches (0, the default) the equivalent contact is the wheel's one patch.
 struct ContactState {
   double y = 0.0;     // lateral displacement [m]
   double roll = 0.0;  // wheelset roll angle [rad] (NaN when the source does not know it)
   WheelContact left, right;
+  int left_patches = 0, right_patches = 0;
+  std::array<WheelContact, kMaxPatches> left_patch{}, right_patch{};
 };
 
 enum class ContactStatus { ok = 0, out_of_range = 1 };
@@ -154,6 +164,32 @@ class TableContact : public ContactSource {
   SplineSet spline_;
   bool symmetric_ = true, has_roll_ = true;
   double lo_ = 0.0, hi_ = 0.0;
+};
+
+// One evaluated contact state held constant over [y - reach, y + reach] (the pose of a single
+// wheelset-force evaluation, `railhopf wheelset-forces`: its roll does not vary, so the roll rate is
+// zero). reach [m] > 0.
+class FixedContact : public ContactSource {
+ public:
+  FixedContact(const ContactState& state, double reach) : state_(state), reach_(reach) {
+    if (!(reach > 0.0)) throw std::invalid_argument("a fixed contact state needs a positive reach");
+    for (int n : {state.left_patches, state.right_patches})
+      if (n < 0 || n > kMaxPatches)
+        throw std::invalid_argument("a wheel has 0 to " + std::to_string(kMaxPatches) + " patches, got " +
+                                    std::to_string(n));
+  }
+  ContactStatus evaluate(double y, ContactState& out) const noexcept override {
+    if (!(y >= y_min() && y <= y_max())) return ContactStatus::out_of_range;
+    out = state_;
+    out.y = y;
+    return ContactStatus::ok;
+  }
+  double y_min() const override { return state_.y - reach_; }
+  double y_max() const override { return state_.y + reach_; }
+
+ private:
+  ContactState state_;
+  double reach_;
 };
 
 // Constant contact mechanics of the polynomial and cone sources (both wheels alike).
