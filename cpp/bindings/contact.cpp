@@ -157,20 +157,28 @@ void register_contact(py::module_& m) {
 
   py::class_<TableContact, ContactSource, std::shared_ptr<TableContact>>(c, "TableContact")
       .def(py::init([](const Array& y, const Array& roll, const Array& left, std::optional<Array> right,
-                       const std::string& boundary) {
+                       const std::string& boundary, std::optional<Array> left_patches,
+                       std::optional<Array> right_patches) {
              std::optional<std::vector<std::vector<double>>> r;
              if (right) r = to_rows(*right, "right");
+             std::vector<std::vector<double>> lp, rp;
+             if (left_patches) lp = to_rows(*left_patches, "left_patches");
+             if (right_patches) rp = to_rows(*right_patches, "right_patches");
              try {
                return std::make_shared<TableContact>(to_vector(y, "y"), to_vector(roll, "roll"), to_rows(left, "left"),
-                                                     r, parse_boundary(boundary));
+                                                     r, parse_boundary(boundary), lp, rp);
              } catch (const std::invalid_argument& e) {
                throw py::value_error(e.what());
              }
            }),
            py::arg("y"), py::arg("roll"), py::arg("left"), py::arg("right") = py::none(),
-           py::arg("boundary") = "not-a-knot",
-           "left/right: arrays (10, n) of r, delta, contact, normal, a, b, c11, c22, c23, c33; right=None: symmetric.")
+           py::arg("boundary") = "not-a-knot", py::arg("left_patches") = py::none(),
+           py::arg("right_patches") = py::none(),
+           "left/right: arrays (10, n) of r, delta, contact, normal, a, b, c11, c22, c23, c33; right=None: symmetric. "
+           "left_patches/right_patches (a table that keeps the patches apart): arrays (30, n), the same quantities "
+           "of each of three patch slots in turn (right_patches only with right).")
       .def_property_readonly("symmetric", &TableContact::symmetric)
+      .def_property_readonly("patches", &TableContact::patches)
       .def_property_readonly("has_roll", &TableContact::has_roll);
 
   py::class_<ContactMechanics>(c, "ContactMechanics")

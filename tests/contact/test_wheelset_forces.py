@@ -59,7 +59,7 @@ def test_one_patch_apart_equals_the_equivalent_contact():
 def test_command_writes_csv_and_json(tmp_path):
     out = tmp_path / "f.csv"
     result = run("wheelset-forces", "--wheel", "MBench_S1002_v3.prw", "--rail", "MBench_UIC60_v3.prr", "--r0", "0.46",
-                 "--cant", "none", "--axle-load", "20000", "--y", "0.001,0.0049", "--yaw", "0.003", "--out", str(out),
+                 "--cant", "none", "--axle-load", "20000", "--y", "0.001,0.0049", "--yaw", "0.003", "--law", "she", "--out", str(out),
                  "--json")
     assert result.exit_code == 0, result.output
     doc = json.loads(result.output)

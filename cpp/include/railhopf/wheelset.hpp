@@ -110,6 +110,8 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
     const contact::ContactState cl = src.at(yl), cr = src.at(yr);
     c = cl;
     c.right = cr.right;
+    c.right_patches = cr.right_patches;
+    c.right_patch = cr.right_patch;
     const bool has_roll = std::isfinite(cl.roll) && std::isfinite(cr.roll);
     roll = has_roll ? 0.5 * (cl.roll + cr.roll) : 0.0;
     vroll = has_roll ? 0.5 * ((src.at(yl + h).roll - src.at(yl - h).roll) / (2 * h) * vl +

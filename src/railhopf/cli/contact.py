@@ -34,12 +34,13 @@ _PAIR_OPTIONS = [("--wheel", "wheel", "S1002"), ("--wheel-right", "wheel_right",
                  ("--axle-load", "axle_load", 111720.0), ("--shear-modulus", "shear_modulus", DEFAULT_SHEAR_MODULUS),
                  ("--poisson", "poisson", DEFAULT_POISSON_RATIO), ("--ymax", "ymax", 0.012), ("--dy", "dy", 2e-5),
                  ("--profile-units", "profile_units", "mm"), ("--profile-format", "profile_format", None),
-                 ("--profile-smoothing", "profile_smoothing", None), ("--contact-model", "contact_model", "elastic")]
+                 ("--profile-smoothing", "profile_smoothing", None), ("--contact-model", "contact_model", "elastic"),
+                 ("--patches", "patches", "one")]
 _FLAGS = ["wheel_flip_lateral", "wheel_flip_vertical", "rail_flip_lateral", "rail_flip_vertical"]
 
 
 #: The options of a table's displacement range and contact model (not of a single pose).
-TABLE_OPTIONS = ("ymax", "dy", "contact_model")
+TABLE_OPTIONS = ("ymax", "dy", "contact_model", "patches")
 
 
 def pair_options(f: Callable, skip: tuple[str, ...] = ()) -> Callable:
@@ -62,6 +63,8 @@ def pair_options(f: Callable, skip: tuple[str, ...] = ()) -> Callable:
                              "0.002 for measured MiniProf profiles, none for SIMPACK and CSV design profiles).",
         "contact_model": "elastic: the wheelset sinks into the rails under its load and every penetrated strip "
                          "carries load (continuous tables, two-point contact shared); rigid: one point per wheel.",
+        "patches": "one: each wheel's equivalent contact (table v1); apart: also each wheel's separate contact "
+                   "patches, up to three (table v2; the models then sum the forces of each patch; elastic only).",
     }
     for flag in reversed(_FLAGS):
         f = click.option(f"--{flag.replace('_', '-')}", flag, is_flag=True,
@@ -69,8 +72,9 @@ def pair_options(f: Callable, skip: tuple[str, ...] = ()) -> Callable:
     for opt, name, default in reversed(_PAIR_OPTIONS):
         if name in skip:
             continue
-        kind = click.Choice(["mm", "m"]) if name == "profile_units" else click.Choice(["elastic", "rigid"]) if (
-            name == "contact_model") else click.Choice(FORMATS) if name == "profile_format" else (
+        choices = {"profile_units": ["mm", "m"], "contact_model": ["elastic", "rigid"], "patches": ["one", "apart"],
+                   "profile_format": FORMATS}
+        kind = click.Choice(choices[name]) if name in choices else (
             float if isinstance(default, float) or name in ("r0_right", "profile_smoothing") else str)
         f = click.option(opt, name, default=default, type=kind, show_default=default is not None, help=helps[name])(f)
     return f
@@ -80,7 +84,7 @@ def _command_line(name: str, params: dict) -> str:
     """The command that reproduces a table, for its header."""
     parts = [f"railhopf {name}"]
     for opt, key, _ in _PAIR_OPTIONS:
-        if params.get(key) is not None:
+        if params.get(key) is not None and not (key == "patches" and params[key] == "one"):  # v1 tables as before
             parts.append(f"{opt} {params[key]}")
     parts += [f"--{flag.replace('_', '-')}" for flag in _FLAGS if params.get(flag)]
     return " ".join(parts)
@@ -94,7 +98,8 @@ def table_from_options(params: dict, command: str) -> ContactTable:
     y = displacements(params["ymax"], params["dy"])
     return build_table(pair_from_options(params), y, axle_load=params["axle_load"],
                        shear_modulus=params["shear_modulus"], poisson_ratio=params["poisson"],
-                       contact_model=params["contact_model"], meta={"generated_by": _command_line(command, params)})
+                       contact_model=params["contact_model"], meta={"generated_by": _command_line(command, params)},
+                       patches=params["patches"])
 
 
 def pair_from_options(params: dict) -> WheelRailPair:

@@ -419,3 +419,47 @@ def _patches_apart(st: _Strips, z: np.ndarray, normal: np.ndarray, area: np.ndar
         for q, v in values.items():
             out[q][row, :kept.size] = v[kept]
     return out
+
+
+def patch_slots(contact: ElasticContact, side: str, reach: float = 3e-3) -> dict:
+    """The patches of ``side`` in slots that follow each patch from row to row, for tables (whose
+    columns are interpolated along ``y``): a patch keeps the slot of the previous row's patch
+    nearest to it on the wheel (within ``reach`` [m]), a new patch takes a free slot. A slot without
+    a patch in a row carries no load: normal force and semi-axes 0, the other quantities those of
+    the nearest row where it has one (so each column is continuous where a patch fades, its load
+    going to zero with its penetration). Returns the quantities of :data:`PATCH_COLUMNS`, each of
+    shape (n, MAX_PATCHES)."""
+    p = contact.patch_contact[side]
+    n = p["count"].size
+    slot_of = np.full((n, MAX_PATCHES), -1)          # slot of each row's k-th patch
+    previous = np.full(MAX_PATCHES, np.nan)          # u_wheel of each slot in the previous row
+    for row in range(n):
+        count = int(p["count"][row])
+        current = np.full(MAX_PATCHES, np.nan)
+        free = [s for s in range(MAX_PATCHES)]
+        for k in np.argsort(-np.nan_to_num(p["normal"][row, :count])):   # the most loaded first
+            u = p["u_wheel"][row, k]
+            near = [s for s in free if np.isfinite(previous[s]) and abs(previous[s] - u) <= reach]
+            empty = [s for s in free if not np.isfinite(previous[s])]
+            slot = (min(near, key=lambda s: abs(previous[s] - u)) if near else empty[0] if empty
+                    else free[0])
+            free.remove(slot)
+            slot_of[row, k] = slot
+            current[slot] = u
+        previous = np.where(np.isfinite(current), current, np.where(np.isnan(current) & (p["count"][row] > 0),
+                                                                     np.nan, previous))
+    out = {q: np.full((n, MAX_PATCHES), np.nan) for q in PATCH_COLUMNS}
+    for row in range(n):
+        for k in range(int(p["count"][row])):
+            for q in PATCH_COLUMNS:
+                out[q][row, slot_of[row, k]] = p[q][row, k]
+    rows = np.arange(n)
+    for s in range(MAX_PATCHES):
+        present = np.isfinite(out["normal"][:, s])
+        source = present if present.any() else np.isfinite(out["normal"][:, 0])
+        nearest = np.flatnonzero(source)[np.abs(np.flatnonzero(source)[None, :] - rows[:, None]).argmin(axis=1)]
+        for q in PATCH_COLUMNS:
+            column = out[q][:, s] if present.any() else out[q][:, 0]
+            held = column[nearest]
+            out[q][:, s] = np.where(present, out[q][:, s], 0.0 if q in ("normal", "a", "b") else held)
+    return out

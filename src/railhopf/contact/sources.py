@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from railhopf._paths import data_dir
-from railhopf.contact.table import SIDE_COLUMNS, ContactTable
+from railhopf.contact.table import PATCH_SLOTS, SIDE_COLUMNS, ContactTable
 from railhopf.errors import InputError
 
 if TYPE_CHECKING:  # the compiled kernel is imported lazily so that pure-Python use works without it
@@ -59,17 +59,29 @@ def _side(table: ContactTable, side: str) -> np.ndarray:
     return np.vstack([table.columns[f"{name}_{side}{unit}"] for name, unit in SIDE_COLUMNS])
 
 
+def _patches(table: ContactTable, side: str) -> np.ndarray | None:
+    """The (30, n) patch-slot columns of a v2 table's wheel (None for a table of one patch per wheel)."""
+    if not table.patches_apart:
+        return None
+    return np.vstack([table.columns[f"{name}_{side}_p{k}{unit}"] for k in range(1, PATCH_SLOTS + 1)
+                      for name, unit in SIDE_COLUMNS])
+
+
 def table_source(table: ContactTable, boundary: str = "not-a-knot") -> _contact.TableContact:
     """The table as a C++ ``TableContact`` (``boundary``: ``"not-a-knot"`` or ``"natural"``).
 
     Symmetric tables (``table.symmetric``) pass the left-wheel columns only, so the right wheel is
     evaluated at ``-y`` by the kernel; their range is then the part of the table with ``-y`` inside.
+    A table that keeps the patches apart (v2) passes them too: the models then compute each patch's
+    forces and sum them (railhopf/wheelset.hpp); a v1 table is one patch per wheel.
     """
     check_table(table)
     core = _core_contact()
     right = None if table.symmetric else _side(table, "right")
+    right_patches = None if table.symmetric else _patches(table, "right")
     try:
-        return core.TableContact(table.y, table.columns["roll_rad"], _side(table, "left"), right, boundary)
+        return core.TableContact(table.y, table.columns["roll_rad"], _side(table, "left"), right, boundary,
+                                 left_patches=_patches(table, "left"), right_patches=right_patches)
     except ValueError as exc:
         raise InputError(f"contact table: {exc}") from None
 

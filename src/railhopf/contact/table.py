@@ -2,7 +2,7 @@
 
 File format (``railhopf contact --out FILE``; read by :func:`read_table`)::
 
-    # railhopf contact table v1
+    # railhopf contact table v1           (v2: the table keeps each wheel's patches apart)
     # key: value                      (provenance: profiles, radii, gauge, cant, load, materials, ...)
     y_m,roll_rad,height_m,r_left_m,...  (one line of column names, units in the names)
     -0.012,...                          (one row per lateral displacement, increasing y)
@@ -13,6 +13,13 @@ negative); contact angles are positive when the normal leans towards the track c
 symmetric track ``delta_right(y) = delta_left(-y)``. ``symmetric: true`` in the header says the
 right-wheel columns are the mirror of the left ones, which lets the kernel use the left columns only.
 ``roll_rad`` and ``height_m`` may be nan in every row (tables converted from RSGEO, which gives neither).
+
+Version 2 (``railhopf contact --patches apart``) adds, after the v1 columns (each wheel's equivalent
+contact, unchanged), the same ten quantities of each of three patch slots per wheel,
+``<name>_<side>_p<k><unit>`` (k = 1, 2, 3; :data:`PATCH_SLOT_COLUMNS`): the separate contact patches
+of the elastic solution, each followed from row to row in its slot, a slot without a patch
+carrying no load (:func:`~railhopf.contact.elastic.patch_slots`); header ``patches: apart``. A v1
+table reads as one patch per wheel, its equivalent contact.
 
 RSGEO tables (W. Kik's program, used by Gao, Li & True) are read by :func:`read_rsgeo` and written by
 :func:`write_rsgeo`.
@@ -26,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from railhopf.contact.elastic import solve_elastic_contact
+from railhopf.contact.elastic import patch_slots, solve_elastic_contact
 from railhopf.contact.geometry import ContactGeometry, WheelRailPair, solve_contact
 from railhopf.contact.hertz import (KALKER_RATIO_RANGE, creep_coefficients, hertz_semi_axes,
                                     kalker_coefficients, static_normal_forces)
@@ -35,9 +42,11 @@ from railhopf.io import atomic_write, read_text
 
 __all__ = ["ContactTable", "build_table", "write_table", "read_table", "read_rsgeo", "write_rsgeo", "kinematic_roll",
            "rescale", "table_axle_load", "flange_clearance", "SIDE_COLUMNS", "COLUMNS", "OPTIONAL_COLUMNS", "FLANGE_ANGLE",
+           "PATCH_SLOTS", "PATCH_SLOT_COLUMNS", "FORMAT_LINE", "FORMAT_LINE_PATCHES",
            "DEFAULT_SHEAR_MODULUS", "DEFAULT_POISSON_RATIO"]
 
 FORMAT_LINE = "# railhopf contact table v1"
+FORMAT_LINE_PATCHES = "# railhopf contact table v2"
 #: Contact angle [rad] above which a contact counts as flange contact (for the flange clearance).
 FLANGE_ANGLE = 0.25
 DEFAULT_SHEAR_MODULUS = 8.2677e10  # Pa, Gao, Li & True, Appendix A
@@ -51,6 +60,10 @@ SIDE_COLUMNS = (("r", "_m"), ("delta", "_rad"), ("contact", "_m"), ("normal", "_
 OPTIONAL_COLUMNS = ("roll_rad", "height_m")
 COLUMNS = ("y_m", "roll_rad", "height_m") + tuple(
     f"{name}_{side}{unit}" for name, unit in SIDE_COLUMNS for side in ("left", "right"))
+#: Patch slots per wheel of a v2 table, and their columns (``<name>_<side>_p<k><unit>``).
+PATCH_SLOTS = 3
+PATCH_SLOT_COLUMNS = tuple(f"{name}_{side}_p{k}{unit}" for k in range(1, PATCH_SLOTS + 1) for name, unit in SIDE_COLUMNS
+                           for side in ("left", "right"))
 
 
 @dataclass
@@ -83,6 +96,11 @@ class ContactTable:
     def symmetric(self) -> bool:
         """True when the right-wheel columns mirror the left ones."""
         return self.meta.get("symmetric", "false").lower() == "true"
+
+    @property
+    def patches_apart(self) -> bool:
+        """True when the table keeps each wheel's patches apart (format v2)."""
+        return all(name in self.columns for name in PATCH_SLOT_COLUMNS)
 
     @property
     def radius_difference(self) -> np.ndarray:
@@ -139,7 +157,8 @@ def flange_clearance(table: ContactTable) -> float | None:
 
 def build_table(pair: WheelRailPair, y: np.ndarray, *, axle_load: float = 111720.0,
                 shear_modulus: float = DEFAULT_SHEAR_MODULUS, poisson_ratio: float = DEFAULT_POISSON_RATIO,
-                contact_model: str = "elastic", meta: dict[str, str] | None = None) -> ContactTable:
+                contact_model: str = "elastic", meta: dict[str, str] | None = None,
+                patches: str = "one") -> ContactTable:
     """Solve the contact problem and the Hertz/Kalker contact mechanics at displacements ``y``.
 
     Parameters
@@ -159,6 +178,9 @@ def build_table(pair: WheelRailPair, y: np.ndarray, *, axle_load: float = 111720
         at it, ``N = (W/2)/cos(delta)``.
     meta : dict, optional
         Extra header entries (e.g. ``generated_by``).
+    patches : {"one", "apart"}
+        ``"apart"`` (elastic contact only): the table also keeps each wheel's separate patches
+        (format v2); ``"one"``: its equivalent contact only (v1).
 
     Returns
     -------
@@ -168,16 +190,20 @@ def build_table(pair: WheelRailPair, y: np.ndarray, *, axle_load: float = 111720
         raise InputError(f"shear modulus must be positive in Pa, got {shear_modulus}")
     if not 0.0 <= poisson_ratio < 0.5:
         raise InputError(f"Poisson ratio must lie in [0, 0.5), got {poisson_ratio}")
+    if patches not in ("one", "apart"):
+        raise InputError(f"patches {patches!r} must be one or apart")
+    if patches == "apart" and contact_model != "elastic":
+        raise InputError("patches apart need the elastic contact model (the rigid one has one point per wheel)")
     if contact_model == "rigid":
         geo = solve_contact(pair, y)
         return _table_from_geometry(geo, axle_load, shear_modulus, poisson_ratio, meta or {})
     if contact_model == "elastic":
-        return _table_from_elastic(pair, y, axle_load, shear_modulus, poisson_ratio, meta or {})
+        return _table_from_elastic(pair, y, axle_load, shear_modulus, poisson_ratio, meta or {}, patches == "apart")
     raise InputError(f"unknown contact model {contact_model!r}: expected elastic or rigid")
 
 
 def _table_from_elastic(pair: WheelRailPair, y: np.ndarray, axle_load: float, shear_modulus: float,
-                        poisson_ratio: float, meta: dict[str, str]) -> ContactTable:
+                        poisson_ratio: float, meta: dict[str, str], apart: bool = False) -> ContactTable:
     youngs = 2.0 * shear_modulus * (1.0 + poisson_ratio)
     el = solve_elastic_contact(pair, y, axle_load=axle_load, youngs_modulus=youngs, poisson_ratio=poisson_ratio)
     geo = el.geometry
@@ -195,6 +221,16 @@ def _table_from_elastic(pair: WheelRailPair, y: np.ndarray, axle_load: float, sh
             cols[f"{name}_right{unit}"] = -left[::-1] if name == "contact" else left[::-1].copy()
         cols["roll_rad"] = 0.5 * (geo.roll - geo.roll[::-1])
         cols["height_m"] = 0.5 * (geo.height + geo.height[::-1])
+    if apart:
+        for side in ("left", "right"):
+            slots = patch_slots(el, side)
+            for k in range(PATCH_SLOTS):
+                cols.update({f"{name}_{side}_p{k + 1}{unit}": slots[name][:, k] for name, unit in SIDE_COLUMNS})
+        if pair.symmetric and np.allclose(geo.y, -geo.y[::-1], rtol=0.0, atol=1e-12):
+            for k in range(1, PATCH_SLOTS + 1):
+                for name, unit in SIDE_COLUMNS:
+                    left = cols[f"{name}_left_p{k}{unit}"]
+                    cols[f"{name}_right_p{k}{unit}"] = -left[::-1] if name == "contact" else left[::-1].copy()
     two_point = el.two_point_ranges()
     header = _pair_header(pair, axle_load, shear_modulus, poisson_ratio, youngs)
     header.update({
@@ -210,6 +246,9 @@ def _table_from_elastic(pair: WheelRailPair, y: np.ndarray, axle_load: float, sh
         "contact_jumps": "none",
         "rigid_contact_jumps": _jumps_text(el.rigid.jumps),
     })
+    if apart:
+        header["patches"] = ("apart: up to three patches per wheel in slots p1..p3 (railhopf.contact.elastic."
+                             "patch_slots), a slot without a patch carrying no load")
     header.update(meta)
     table = ContactTable(cols, header, [], geo)
     rigid = el.rigid  # the flange clearance is a geometric (rigid) quantity
@@ -285,10 +324,11 @@ def _table_from_geometry(geo: ContactGeometry, axle_load: float, shear_modulus: 
 def write_table(table: ContactTable, path: str | Path) -> None:
     """Write ``table`` to ``path`` in the format of the module docstring, atomically."""
     path = Path(path)
-    lines = [FORMAT_LINE]
+    names = COLUMNS + (PATCH_SLOT_COLUMNS if table.patches_apart else ())
+    lines = [FORMAT_LINE_PATCHES if table.patches_apart else FORMAT_LINE]
     lines += [f"# {key}: {str(value).replace(chr(10), ' ')}" for key, value in table.meta.items()]
-    lines.append(",".join(COLUMNS))
-    data = np.column_stack([table.columns[name] for name in COLUMNS])
+    lines.append(",".join(names))
+    data = np.column_stack([table.columns[name] for name in names])
     lines += [",".join(f"{v:.12g}" for v in row) for row in data]
     text = "\n".join(lines) + "\n"
     atomic_write(path, lambda f: f.write(text))
@@ -328,8 +368,10 @@ def read_table(path: str | Path) -> ContactTable:
     path = Path(path)
     text = read_text(path, "contact table")
     lines = text.splitlines()
-    if not lines or lines[0].strip() != FORMAT_LINE:
-        raise InputError(f"{path}:1: not a railhopf contact table (expected {FORMAT_LINE!r})")
+    if not lines or lines[0].strip() not in (FORMAT_LINE, FORMAT_LINE_PATCHES):
+        raise InputError(f"{path}:1: not a railhopf contact table (expected {FORMAT_LINE!r} or "
+                         f"{FORMAT_LINE_PATCHES!r})")
+    expected = COLUMNS + (PATCH_SLOT_COLUMNS if lines[0].strip() == FORMAT_LINE_PATCHES else ())
     meta: dict[str, str] = {}
     i = 1
     while i < len(lines) and lines[i].startswith("#"):
@@ -339,9 +381,10 @@ def read_table(path: str | Path) -> ContactTable:
     if i >= len(lines):
         raise InputError(f"{path}: no column names")
     names = [n.strip() for n in lines[i].split(",")]
-    missing = [n for n in COLUMNS if n not in names]
+    missing = [n for n in expected if n not in names]
     if missing:
-        raise InputError(f"{path}:{i + 1}: missing columns {', '.join(missing)}")
+        raise InputError(f"{path}:{i + 1}: missing columns {', '.join(missing[:4])}"
+                         + (f" and {len(missing) - 4} more" if len(missing) > 4 else ""))
     rows = []
     for lineno, line in enumerate(lines[i + 1:], start=i + 2):
         if not line.strip():
@@ -361,7 +404,7 @@ def read_table(path: str | Path) -> ContactTable:
         if missing_rows.any() and not missing_rows.all():
             raise InputError(f"{path}:{i + 2 + int(np.argmax(missing_rows != missing_rows[0]))}: {names[k]} "
                              "must be given in every row or in none (nan)")
-    columns = {n: data[:, names.index(n)].copy() for n in COLUMNS}
+    columns = {n: data[:, names.index(n)].copy() for n in expected}
     if "shear_modulus_Pa" not in meta:
         raise InputError(f"{path}: header lacks shear_modulus_Pa")
     return ContactTable(columns, meta)
@@ -506,6 +549,12 @@ def table_axle_load(table: ContactTable) -> float:
     return float(sum(c[f"normal_{side}_N"][i] * np.cos(c[f"delta_{side}_rad"][i]) for side in ("left", "right")))
 
 
+def _wheels_and_patches(table: ContactTable) -> list[str]:
+    """The column infixes of each wheel and, in a v2 table, of each of its patch slots."""
+    slots = [f"{side}_p{k}" for k in range(1, PATCH_SLOTS + 1) for side in ("left", "right")]
+    return ["left", "right"] + (slots if table.patches_apart else [])
+
+
 def rescale(table: ContactTable, *, axle_load_N: float | None = None, centred_radius_m: float | None = None
             ) -> ContactTable:
     """The same wheel-rail pair under another axle load or with another wheel radius.
@@ -525,7 +574,7 @@ def rescale(table: ContactTable, *, axle_load_N: float | None = None, centred_ra
             raise InputError(f"axle load must be positive, got {axle_load_N} N")
         w_table = table_axle_load(table)
         k = axle_load_N / w_table
-        for side in ("left", "right"):
+        for side in _wheels_and_patches(table):
             c[f"normal_{side}_N"] *= k
             c[f"a_{side}_m"] *= k ** (1 / 3)
             c[f"b_{side}_m"] *= k ** (1 / 3)
@@ -537,8 +586,8 @@ def rescale(table: ContactTable, *, axle_load_N: float | None = None, centred_ra
             raise InputError(f"centred rolling radius must be positive, got {centred_radius_m} m")
         i = int(np.argmin(np.abs(table.y)))
         shift = centred_radius_m - 0.5 * (c["r_left_m"][i] + c["r_right_m"][i])
-        c["r_left_m"] += shift
-        c["r_right_m"] += shift
+        for side in _wheels_and_patches(table):
+            c[f"r_{side}_m"] += shift
         notes.append(f"rolling radii shifted by {shift * 1e3:+.4f} mm to a centred radius of {centred_radius_m:.6g} m")
     if notes:
         meta["rescaled"] = "; ".join(notes)

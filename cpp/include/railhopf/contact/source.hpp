@@ -107,11 +107,25 @@ class TableContact : public ContactSource {
   // the roll is then unknown); left[q][i], right[q][i]: the kWheelColumns quantities in the order
   // of kWheelColumnNames. Without right, the table is symmetric and the right wheel mirrors the
   // left one, which restricts the range to y with -y inside the table too.
+  //
+  // left_patches, right_patches (optional, a table that keeps the patches apart): kMaxPatches x
+  // kWheelColumns columns each (patch k's quantities at [k * kWheelColumns, (k + 1) * kWheelColumns),
+  // a slot without a patch carrying no load); right_patches only when right is given.
   TableContact(const std::vector<double>& y, const std::vector<double>& roll,
                const std::vector<std::vector<double>>& left,
                const std::optional<std::vector<std::vector<double>>>& right = std::nullopt,
-               SplineBoundary boundary = SplineBoundary::not_a_knot)
+               SplineBoundary boundary = SplineBoundary::not_a_knot,
+               const std::vector<std::vector<double>>& left_patches = {},
+               const std::vector<std::vector<double>>& right_patches = {})
       : symmetric_(!right.has_value()) {
+    constexpr std::size_t kPatchColumns = static_cast<std::size_t>(kMaxPatches) * kWheelColumns;
+    patches_ = !left_patches.empty();
+    if (patches_ && (left_patches.size() != kPatchColumns ||
+                     (!symmetric_ && right_patches.size() != kPatchColumns) || (symmetric_ && !right_patches.empty())))
+      throw std::invalid_argument("a contact table's patches need " + std::to_string(kPatchColumns) +
+                                  " columns per wheel (right ones only for an asymmetric table)");
+    if (!patches_ && !right_patches.empty())
+      throw std::invalid_argument("right-wheel patches without left-wheel ones");
     if (left.size() != kWheelColumns || (right && right->size() != kWheelColumns))
       throw std::invalid_argument("a contact table needs " + std::to_string(kWheelColumns) + " columns per wheel");
     if (roll.size() != y.size()) throw std::invalid_argument("the roll column needs one value per displacement");
@@ -125,6 +139,8 @@ class TableContact : public ContactSource {
     for (const auto& c : left) cols.push_back(c);
     if (right)
       for (const auto& c : *right) cols.push_back(c);
+    for (const auto& c : left_patches) cols.push_back(c);
+    for (const auto& c : right_patches) cols.push_back(c);
     for (const auto& c : cols)
       for (double v : c)
         if (!std::isfinite(v)) throw std::invalid_argument("contact table values must be finite");
@@ -139,18 +155,31 @@ class TableContact : public ContactSource {
 
   ContactStatus evaluate(double y, ContactState& out) const noexcept override {
     if (!(y >= lo_ && y <= hi_)) return ContactStatus::out_of_range;
-    double v[1 + 2 * kWheelColumns];
+    constexpr std::size_t kAll = 1 + 2 * kWheelColumns + 2 * kMaxPatches * kWheelColumns;
+    double v[kAll];
     spline_.eval(y, v);
     out.y = y;
     out.roll = has_roll_ ? v[0] : std::numeric_limits<double>::quiet_NaN();
     unpack(v + 1, out.left);
+    const std::size_t wheels = symmetric_ ? 1 + kWheelColumns : 1 + 2 * kWheelColumns;  // start of the patches
     if (symmetric_) {
-      double w[1 + 2 * kWheelColumns];
+      double w[kAll];
       spline_.eval(-y, w);
       unpack(w + 1, out.right);
       out.right.position = -out.right.position;
+      if (patches_)
+        for (int k = 0; k < kMaxPatches; ++k) {
+          unpack(w + wheels + k * kWheelColumns, out.right_patch[k]);
+          out.right_patch[k].position = -out.right_patch[k].position;
+        }
     } else {
       unpack(v + 1 + kWheelColumns, out.right);
+      if (patches_)
+        for (int k = 0; k < kMaxPatches; ++k) unpack(v + wheels + (kMaxPatches + k) * kWheelColumns, out.right_patch[k]);
+    }
+    if (patches_) {
+      for (int k = 0; k < kMaxPatches; ++k) unpack(v + wheels + k * kWheelColumns, out.left_patch[k]);
+      out.left_patches = out.right_patches = kMaxPatches;
     }
     return ContactStatus::ok;
   }
@@ -159,10 +188,11 @@ class TableContact : public ContactSource {
   double y_max() const override { return hi_; }
   bool symmetric() const { return symmetric_; }
   bool has_roll() const { return has_roll_; }
+  bool patches() const { return patches_; }  // true: the table keeps each wheel's patches apart
 
  private:
   SplineSet spline_;
-  bool symmetric_ = true, has_roll_ = true;
+  bool symmetric_ = true, has_roll_ = true, patches_ = false;
   double lo_ = 0.0, hi_ = 0.0;
 };
 
