@@ -718,6 +718,10 @@ def creep_forces(law: str, patch: CreepPatch, xi_x: ArrayLike, xi_y: ArrayLike, 
     """
     Creep forces Fx, Fy [N] and spin moment Mz [N m] of a patch under a law: an (n, 3) array.
     """
+def wheelset_patch_forces(left: ArrayLike, right: ArrayLike, *, roll: float, r0: float, speed: float, yaw: float = 0.0, yaw_rate: float = 0.0, lateral_velocity: float = 0.0, spin: float = 0.0, free_rotation: bool = False, G: float, mu: float, law: str) -> dict:
+    """
+    Wheel-rail forces of a wheelset whose wheels touch on the given patches, each patch's creepages and forces summed per wheel.
+    """
 def wheelset_forces_cost(source: contact.ContactSource, law: str, n: int, y_max: float, speed: float) -> float:
     """
     Mean cost [ns] of one wheel-rail force evaluation of a wheelset under a creep law.

@@ -43,12 +43,15 @@ class ContactSource:
     def y_min(self) -> float:
         ...
 class TableContact(ContactSource):
-    def __init__(self, y: ArrayLike, roll: ArrayLike, left: ArrayLike, right: ArrayLike | None = None, boundary: str = 'not-a-knot') -> None:
+    def __init__(self, y: ArrayLike, roll: ArrayLike, left: ArrayLike, right: ArrayLike | None = None, boundary: str = 'not-a-knot', left_patches: ArrayLike | None = None, right_patches: ArrayLike | None = None) -> None:
         """
-        left/right: arrays (10, n) of r, delta, contact, normal, a, b, c11, c22, c23, c33; right=None: symmetric.
+        left/right: arrays (10, n) of r, delta, contact, normal, a, b, c11, c22, c23, c33; right=None: symmetric. left_patches/right_patches (a table that keeps the patches apart): arrays (30, n), the same quantities of each of three patch slots in turn (right_patches only with right).
         """
     @property
     def has_roll(self) -> bool:
+        ...
+    @property
+    def patches(self) -> bool:
         ...
     @property
     def symmetric(self) -> bool:
