@@ -80,14 +80,15 @@ def test_polach_falling_friction_falls_to_A_mu0():
     assert -r_fast.fx_N["polach"][1] / r_fast.mu_N == pytest.approx(0.4, abs=0.01)
 
 
-@pytest.mark.parametrize("spin, within", [(0.0, 0.01), (0.1, 0.01), (-0.5, 0.0125), (0.5, 0.0125), (-1.0, 0.0125),
-                                          (2.0, 0.0125), (-4.0, 0.0225)])
+@pytest.mark.parametrize("spin", [0.0, 0.1, -0.5, 0.5, -1.0, 2.0, -4.0, 4.0])
 @pytest.mark.parametrize("direction", ["longitudinal", "lateral"])
-def test_fastsim_table_against_its_grid(direction, spin, within):
+def test_fastsim_table_against_its_grid(direction, spin):
     """The FASTSIM table against the grid FASTSIM (20 x 20, the grid it was built on) along the creep curves of
-    the tread patch up to 2 % creepage (several times saturation), both components: within 1 % of mu N at tread
-    spin (|spin| <= 0.1 1/m; the centred S1002 tread has 0.076 1/m; measured 0.48 %), 1.25 % at 0.5-2 1/m
-    (measured 1.18 %), 2.25 % at the flange root's 4 1/m (measured 2.05 %)."""
+    the tread patch up to 2 % creepage (several times saturation), both components, from tread spin (the
+    centred S1002 tread has 0.076 1/m) to the flange root's 4 1/m: within 1 % of mu N (measured 0.13 % at
+    tread spin, 0.9 % at worst, at -1 1/m; the coarser table of 17 magnitudes and 9 directions was 2.05 % at
+    4 1/m, from the magnitude axis, docs/creep.md)."""
+    within = 0.01
     r = creep_curves(TREAD, CreepCurveOptions(direction, creepage_max=0.02, points=81, spin_1_m=spin,
                                               cross_creepage=5e-4))
     for forces in (r.fx_N, r.fy_N):

@@ -108,8 +108,9 @@ TEST(fastsim_on_the_strip_limit_against_carter) {
 }
 
 // The table against the grid it was built on (20 x 20), over |ux|, |uy| <= 6 (beyond 6 times the
-// saturation force's linear creepage), |us| <= 1, rho in [0.3, 3.3]: within 1 % of mu N at 1998 of
-// 2000 random points, 1.11 % at worst (measured).
+// saturation force's linear creepage), |us| <= 1, rho in [0.3, 3.3]: within 1 % of mu N at every one
+// of 2000 random points, 0.74 % at worst (measured; 1.11 % with the coarser table of 17 magnitudes and
+// 9 directions).
 TEST(fastsim_table_against_its_grid) {
   const FastsimTable& table = FastsimTable::instance();
   unsigned state = 12345u;
@@ -127,8 +128,8 @@ TEST(fastsim_table_against_its_grid) {
     worst = std::max(worst, e);
   }
   NOTE("table within 1 %% of mu N at %d of %d points, worst %.4f", within, n, worst);
-  CHECK(within >= 0.99 * n);
-  CHECK(worst < 0.0125);
+  CHECK(within == n);
+  CHECK(worst < 0.01);
   // exact at its nodes (r = 1, theta = pi/4, phi = 0, rho = 1)
   const Forces g = fastsim_normalised(std::sqrt(0.5), std::sqrt(0.5), 0.0, 1.0),
                t = table.normalised(std::sqrt(0.5), std::sqrt(0.5), 0.0, 1.0);

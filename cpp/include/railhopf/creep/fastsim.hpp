@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <mutex>
 #include <vector>
 
 #include "railhopf/creep.hpp"
@@ -116,10 +117,11 @@ inline Forces fastsim(const Patch& p, double xi_x, double xi_y, double xi_sp, Fa
 // The table holds F / r: it tends to FASTSIM's linear solution at r -> 0 (Kalker's linear theory
 // at small creepage, exactly along each node direction) and falls as 1 / r, linearly in q, in
 // full slip. The symmetries F(-u) = -F(u) and (uy, us) -> (-uy, -us) (Fy, Mz mirrored) give
-// ux, uy >= 0. Built once per process on first use (FastsimTable::instance(), the default grid).
+// ux, uy >= 0. Each aspect-ratio slice is built once per process on its first use
+// (FastsimTable::instance(), the default grid).
 class FastsimTable {
  public:
-  static constexpr int kMagnitude = 17, kTheta = 9, kPhi = 49, kAspect = 25;
+  static constexpr int kMagnitude = 33, kTheta = 17, kPhi = 49, kAspect = 25;
   static constexpr double kReach = 8.0, kAspectMin = 0.1, kAspectMax = 1.9;
 
   static const FastsimTable& instance() {
@@ -127,20 +129,8 @@ class FastsimTable {
     return table;
   }
 
-  explicit FastsimTable(FastsimGrid grid) : data_(static_cast<std::size_t>(kMagnitude) * kTheta * kPhi * kAspect) {
-    for (int k = 0; k < kAspect; ++k)
-      for (int p = 0; p < kPhi; ++p)
-        for (int j = 0; j < kTheta; ++j)
-          for (int i = 0; i < kMagnitude; ++i) {
-            const double r = i == 0 ? 1e-9 : expanded(node(i, kMagnitude, 0.0, kReach));
-            const double theta = node(j, kTheta, 0.0, 0.5 * M_PI), phi = node(p, kPhi, -0.5 * M_PI, 0.5 * M_PI);
-            const double rho = aspect_ratio(node(k, kAspect, kAspectMin, kAspectMax));
-            const double c = r * std::cos(phi);
-            const Forces f = fastsim_normalised(c * std::cos(theta), c * std::sin(theta),
-                                                r * std::sin(phi) / spin_weight(rho), rho, grid);
-            data_[index(i, j, p, k)] = {f.Fx / r, f.Fy / r, f.Mz / r};
-          }
-  }
+  explicit FastsimTable(FastsimGrid grid)
+      : grid_(grid), data_(static_cast<std::size_t>(kMagnitude) * kTheta * kPhi * kAspect) {}
 
   // Normalised forces as fastsim_normalised gives them.
   Forces normalised(double ux, double uy, double us, double rho) const {
@@ -157,6 +147,7 @@ class FastsimTable {
     const int j = cell(std::atan2(uy, ux), 0.0, 0.5 * M_PI, kTheta, fj);
     const int p = cell(std::atan2(w, c), -0.5 * M_PI, 0.5 * M_PI, kPhi, fp);
     const int k = cell(s, kAspectMin, kAspectMax, kAspect, fk);
+    built(k), built(k + 1);
     Forces out{0.0, 0.0, 0.0};
     for (int corner = 0; corner < 16; ++corner) {
       const int di = corner & 1, dj = (corner >> 1) & 1, dp = (corner >> 2) & 1, dk = (corner >> 3) & 1;
@@ -176,6 +167,23 @@ class FastsimTable {
   }
 
  private:
+  // The table's slice of aspect ratio k, computed on its first use (thread-safe): a model's patches
+  // touch a few of the 25 slices, so a process pays for those only.
+  void built(int k) const {
+    std::call_once(slice_built_[k], [this, k] {
+      const double rho = aspect_ratio(node(k, kAspect, kAspectMin, kAspectMax));
+      for (int p = 0; p < kPhi; ++p)
+        for (int j = 0; j < kTheta; ++j)
+          for (int i = 0; i < kMagnitude; ++i) {
+            const double r = i == 0 ? 1e-9 : expanded(node(i, kMagnitude, 0.0, kReach));
+            const double theta = node(j, kTheta, 0.0, 0.5 * M_PI), phi = node(p, kPhi, -0.5 * M_PI, 0.5 * M_PI);
+            const double c = r * std::cos(phi);
+            const Forces f = fastsim_normalised(c * std::cos(theta), c * std::sin(theta),
+                                                r * std::sin(phi) / spin_weight(rho), rho, grid_);
+            data_[index(i, j, p, k)] = {f.Fx / r, f.Fy / r, f.Mz / r};
+          }
+    });
+  }
   // fastsim_normalised's largest spin slip 2 us max(1, 1 / rho) against (3 pi / 16) u of the creepages.
   static double spin_weight(double rho) { return 32.0 / (3.0 * M_PI) * std::max(1.0, 1.0 / rho); }
   static double compressed(double r) { return r <= 4.0 ? r : 8.0 - 16.0 / r; }
@@ -193,7 +201,9 @@ class FastsimTable {
     return ((static_cast<std::size_t>(k) * kPhi + p) * kTheta + j) * kMagnitude + i;
   }
 
-  std::vector<Forces> data_;
+  FastsimGrid grid_;
+  mutable std::vector<Forces> data_;
+  mutable std::array<std::once_flag, kAspect> slice_built_;
 };
 
 }  // namespace railhopf::creep
