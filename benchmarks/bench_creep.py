@@ -24,7 +24,8 @@ def main() -> None:
     patch = _core.CreepPatch(4.431e-3, 9.423e-3, 55e3, 0.15, 8.2677e10, 3.708, 2.986, 0.912, 2.046)
     start = time.perf_counter()
     _core.creep_forces("fastsim", patch, [1e-3], [0.0], [0.0])  # builds the table
-    print(f"FASTSIM table built in {time.perf_counter() - start:.2f} s (first use in the process)")
+    print(f"FASTSIM table: the slices of one patch built in {time.perf_counter() - start:.2f} s "
+          "(first use in the process)")
     n = 200_000
     for law in _core.creep_laws:
         _core.wheelset_forces_cost(source, law, 10_000, 0.006, 50.0)  # warm up

@@ -103,3 +103,16 @@ def test_patches_apart_need_the_elastic_model():
         build_table(pair, displacements(0.004, 1e-3), contact_model="rigid", patches="apart")
     with pytest.raises(InputError, match="patches 'two' must be one or apart"):
         build_table(pair, displacements(0.004, 1e-3), patches="two")
+
+
+def test_contact_command_refuses_rigid_patches_in_one_line(tmp_path):
+    from click.testing import CliRunner
+
+    from railhopf.cli import main
+
+    out = tmp_path / "t.csv"
+    result = CliRunner().invoke(main, ["contact", "--contact-model", "rigid", "--patches", "apart", "--ymax", "0.004",
+                                       "--dy", "1e-3", "--out", str(out)])
+    assert result.exit_code != 0 and not out.exists()
+    assert result.output.strip().splitlines() == ["Error: patches apart need the elastic contact model (the rigid one "
+                                                  "has one point per wheel)"]
