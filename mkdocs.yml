@@ -61,6 +61,7 @@ nav:
       - railhopf vehicle: commands/vehicle.md
       - railhopf joint: commands/joint.md
       - railhopf report: commands/report.md
+      - railhopf wheelset-forces: commands/wheelset-forces.md
   - Guides:
       - Stability report: report.md
       - Speed ramps: ramp.md
