@@ -71,7 +71,7 @@ struct PySolution {
   py::array_t<double> t, x, t_event, x_event, x_last;
   py::array_t<int> event_direction;
   std::string status, message;
-  long nfev = 0, naccept = 0, nreject = 0;
+  long nfev = 0, naccept = 0, nreject = 0, njev = 0, nswitch = 0;
   double t_last = 0.0;
   py::object interrupt = py::none();
 };
@@ -89,6 +89,8 @@ PySolution to_python(const railhopf::Solution& s) {
   d.nfev = s.nfev;
   d.naccept = s.naccept;
   d.nreject = s.nreject;
+  d.njev = s.njev;
+  d.nswitch = s.nswitch;
   d.t_last = s.t_last;
   d.x_last = py::array_t<double>(n, s.x_last.data());
   return d;
@@ -144,17 +146,21 @@ std::vector<double> state_vector(const Model& m, const std::vector<double>& x0) 
   return x0;
 }
 
-const char* method_name(railhopf::Method m) { return railhopf::tableau(m).name; }
+using railhopf::method_name;
 
 railhopf::Solver make_solver(const std::string& method, double rtol, double atol, double step, double first_step,
                              double max_step, long max_steps) {
   railhopf::Solver s;
   if (method == "dopri5") s.method = railhopf::Method::dopri5;
   else if (method == "rk4") s.method = railhopf::Method::rk4;
-  else throw py::value_error("unknown method '" + method + "' (dopri5 or rk4)");
+  else if (method == "ros34pw2") s.method = railhopf::Method::ros34pw2;
+  else if (method == "auto") s.method = railhopf::Method::automatic;
+  else throw py::value_error("unknown method '" + method + "' (dopri5, ros34pw2, auto or rk4)");
   if (!(rtol > 0.0 && atol > 0.0)) throw py::value_error("rtol and atol must be positive");
   if (!(step >= 0.0 && std::isfinite(step))) throw py::value_error("step must be 0 (adaptive) or a positive time");
-  if (railhopf::tableau(s.method).e.empty() && !(step > 0.0))
+  if (s.method == railhopf::Method::automatic && step > 0.0)
+    throw py::value_error("method 'auto' takes adaptive steps: no fixed step");
+  if (!railhopf::has_error_estimate(s.method) && !(step > 0.0))
     throw py::value_error(method + " has no error estimate: give a fixed step > 0");
   if (!(first_step >= 0.0) || !(max_step > 0.0)) throw py::value_error("first_step >= 0 and max_step > 0 required");
   if (max_steps < 1) throw py::value_error("max_steps must be at least 1");
@@ -196,7 +202,10 @@ void register_solver_types(py::module_& m) {
   const railhopf::Solver d;
   py::class_<railhopf::Solver>(m, "Solver",
                                "How to integrate: method 'dopri5' (adaptive Dormand-Prince 5(4) to rtol/atol, or fixed "
-                               "steps of `step` [s]) or 'rk4' (classical Runge-Kutta 4, fixed `step` required); "
+                               "steps of `step` [s]), 'ros34pw2' (linearly implicit Rosenbrock-W of order 3 for "
+                               "stiff systems, adaptive or fixed), 'auto' (adaptive, dopri5 switching to ros34pw2 and back "
+                               "when the step is held by stability, not accuracy: docs/integrators.md) or 'rk4' "
+                               "(classical Runge-Kutta 4, fixed `step` required); "
                                "first_step, max_step [s] of the adaptive steps (first_step 0: automatic); max_steps: "
                                "the step limit (accepted and rejected), MAX_STEPS unless given.")
       .def(py::init(&make_solver), py::kw_only(), py::arg("method") = method_name(d.method), py::arg("rtol") = d.rtol,
@@ -332,6 +341,8 @@ void register_kernel(py::module_& m) {
       .def_readonly("nfev", &PySolution::nfev, "right-hand side evaluations")
       .def_readonly("naccept", &PySolution::naccept, "accepted steps")
       .def_readonly("nreject", &PySolution::nreject, "rejected steps")
+      .def_readonly("njev", &PySolution::njev, "Jacobians formed (ros34pw2; their evaluations are in nfev)")
+      .def_readonly("nswitch", &PySolution::nswitch, "switches between dopri5 and ros34pw2 (method 'auto')")
       .def_readonly("t_last", &PySolution::t_last, "time reached [s]")
       .def_readonly("x_last", &PySolution::x_last, "state reached")
       .def_readonly("interrupt", &PySolution::interrupt,

@@ -37,7 +37,7 @@ void register_shooting(py::module_& m) {
   m.def(
       "shooting_segment",
       [](std::shared_ptr<Model> model, double V, std::vector<double> x0, double tau, int steps, bool jacobian,
-         bool speed_column, std::vector<double> fd_step, int threads) {
+         bool speed_column, std::vector<double> fd_step, int threads, const std::string& method) {
         const int n = model->n_states();
         if (static_cast<int>(x0.size()) != n)
           throw py::value_error("initial state has " + std::to_string(x0.size()) + " values, the model has " +
@@ -47,6 +47,8 @@ void register_shooting(py::module_& m) {
         if (jacobian && static_cast<int>(fd_step.size()) != cols)
           throw py::value_error("fd_step needs " + std::to_string(cols) + " values");
         railhopf::ShootingOptions opt;
+        if (method == "ros34pw2") opt.method = railhopf::Method::ros34pw2;
+        else if (method != "dopri5") throw py::value_error("unknown method '" + method + "' (dopri5 or ros34pw2)");
         opt.steps = steps;
         opt.jacobian = jacobian;
         opt.speed_column = speed_column;
@@ -70,9 +72,9 @@ void register_shooting(py::module_& m) {
       },
       py::arg("model"), py::arg("V"), py::arg("x0"), py::arg("tau"), py::kw_only(), py::arg("steps"),
       py::arg("jacobian") = false, py::arg("speed_column") = false, py::arg("fd_step") = std::vector<double>{},
-      py::arg("threads") = 1,
-      "Fixed-step Dormand-Prince flow over tau [s] in `steps` steps from x0 at speed V [m/s] (integrate()'s step "
+      py::arg("threads") = 1, py::arg("method") = "dopri5",
+      "Fixed-step Dormand-Prince (or, method 'ros34pw2', Rosenbrock-W) flow over tau [s] in `steps` steps from x0 at speed V [m/s] (integrate()'s step "
       "loop); with `jacobian` its derivative d x_end / d x0, with `speed_column` also d x_end / d V: the "
       "derivative of the discrete flow by central differences of f along each stage's sensitivity (fd_step per "
-      "column), columns split over up to `threads` threads.");
+      "column; ros34pw2: central differences of the flow), columns split over up to `threads` threads.");
 }

@@ -50,7 +50,7 @@ class CFunctionModel(Model):
         ...
 class Solver:
     """
-    How to integrate: method 'dopri5' (adaptive Dormand-Prince 5(4) to rtol/atol, or fixed steps of `step` [s]) or 'rk4' (classical Runge-Kutta 4, fixed `step` required); first_step, max_step [s] of the adaptive steps (first_step 0: automatic); max_steps: the step limit (accepted and rejected), MAX_STEPS unless given.
+    How to integrate: method 'dopri5' (adaptive Dormand-Prince 5(4) to rtol/atol, or fixed steps of `step` [s]), 'ros34pw2' (linearly implicit Rosenbrock-W of order 3 for stiff systems, adaptive or fixed), 'auto' (adaptive, dopri5 switching to ros34pw2 and back when the step is held by stability, not accuracy: docs/integrators.md) or 'rk4' (classical Runge-Kutta 4, fixed `step` required); first_step, max_step [s] of the adaptive steps (first_step 0: automatic); max_steps: the step limit (accepted and rejected), MAX_STEPS unless given.
     """
     def __init__(self, *, method: str = 'dopri5', rtol: float = 1e-08, atol: float = 1e-10, step: float = 0.0, first_step: float = 0.0, max_step: float = ..., max_steps: int = ...) -> None:
         ...
@@ -166,9 +166,19 @@ class Solution:
         right-hand side evaluations
         """
     @property
+    def njev(self) -> int:
+        """
+        Jacobians formed (ros34pw2; their evaluations are in nfev)
+        """
+    @property
     def nreject(self) -> int:
         """
         rejected steps
+        """
+    @property
+    def nswitch(self) -> int:
+        """
+        switches between dopri5 and ros34pw2 (method 'auto')
         """
     @property
     def status(self) -> str:
@@ -652,9 +662,9 @@ class ShootingResult:
         """
         right-hand side evaluations of the model
         """
-def shooting_segment(model: Model, V: float, x0: Sequence[float], tau: float, *, steps: int, jacobian: bool = False, speed_column: bool = False, fd_step: Sequence[float] = ..., threads: int = 1) -> ShootingResult:
+def shooting_segment(model: Model, V: float, x0: Sequence[float], tau: float, *, steps: int, jacobian: bool = False, speed_column: bool = False, fd_step: Sequence[float] = ..., threads: int = 1, method: str = 'dopri5') -> ShootingResult:
     """
-    Fixed-step Dormand-Prince flow over tau [s] in `steps` steps from x0 at speed V [m/s] (integrate()'s step loop); with `jacobian` its derivative d x_end / d x0, with `speed_column` also d x_end / d V: the derivative of the discrete flow by central differences of f along each stage's sensitivity (fd_step per column), columns split over up to `threads` threads.
+    Fixed-step Dormand-Prince (or, method 'ros34pw2', Rosenbrock-W) flow over tau [s] in `steps` steps from x0 at speed V [m/s] (integrate()'s step loop); with `jacobian` its derivative d x_end / d x0, with `speed_column` also d x_end / d V: the derivative of the discrete flow by central differences of f along each stage's sensitivity (fd_step per column; ros34pw2: central differences of the flow), columns split over up to `threads` threads.
     """
 def request_stop(stop: bool = True) -> None:
     """

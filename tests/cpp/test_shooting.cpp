@@ -91,3 +91,31 @@ TEST(shooting_model_error_is_a_status) {
   CHECK(r.status == Status::model_error);
   CHECK(r.x_end.empty() && r.jac.empty());
 }
+
+// With ros34pw2 (stiff models): the derivative by central differences of the W-method's flow is
+// the oscillator's closed-form flow matrix to the method's O(h^3) error, on 2 threads the same as
+// on 1, and the end state is integrate()'s fixed ros34pw2 steps.
+TEST(shooting_with_ros34pw2_matches_the_flow_matrix) {
+  Oscillator m;
+  ShootingOptions o;
+  o.steps = 400;
+  o.jacobian = true;
+  o.speed_column = true;
+  o.fd_step = {1e-5, 1e-5, 1e-5};
+  o.method = Method::ros34pw2;
+  const double tau = 1.3;
+  const ShootingResult r = shooting_segment(m, 0.0, {0.5, -0.2}, tau, o);
+  CHECK(r.status == Status::success);
+  const double c = std::cos(tau), s = std::sin(tau);
+  const double expect[2][3] = {{c, s, 0.0}, {-s, c, 0.0}};
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 3; ++j) CHECK_CLOSE(r.jac[i * 3 + j], expect[i][j], 1e-7);
+  Solver io;
+  io.method = Method::ros34pw2;
+  io.step = tau / 400;
+  const Solution sol = integrate(m, 0.0, 0.0, {0.5, -0.2}, tau, io, SaveAt{}, {});
+  for (int i = 0; i < 2; ++i) CHECK(r.x_end[i] == sol.x_last[i]);
+  o.threads = 2;
+  const ShootingResult two = shooting_segment(m, 0.0, {0.5, -0.2}, tau, o);
+  for (std::size_t k = 0; k < r.jac.size(); ++k) CHECK(two.jac[k] == r.jac[k]);
+}

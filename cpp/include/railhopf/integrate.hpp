@@ -1,7 +1,8 @@
-// ODE integration: explicit Runge-Kutta methods given as data (a Butcher tableau) and one step
-// loop shared by them, with an adaptive step-size controller (methods with an embedded error
-// estimate: Dormand-Prince 5(4)) and a fixed-step path (any method: classical Runge-Kutta 4),
-// dense output and event location on it.
+// ODE integration: explicit Runge-Kutta methods given as data (a Butcher tableau) and the
+// linearly implicit Rosenbrock-W method ROS34PW2 for stiff systems (railhopf/rosenbrock.hpp), one
+// step loop shared by them, with an adaptive step-size controller (methods with an embedded error
+// estimate: Dormand-Prince 5(4), ROS34PW2) and a fixed-step path (any method: classical
+// Runge-Kutta 4), dense output and event location on it.
 //
 // The design follows scipy.integrate's explicit Runge-Kutta solvers (a tableau and a step
 // function). References: Dormand & Prince, J. Comput. Appl. Math. 6 (1980) 19-26; Hairer, Norsett
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "railhopf/interrupt.hpp"
 #include "railhopf/model.hpp"
 #include "railhopf/roots.hpp"
+#include "railhopf/rosenbrock.hpp"
 
 namespace railhopf {
 
@@ -96,9 +99,59 @@ inline const Tableau& classical_rk4() {
   return t;
 }
 
-enum class Method { dopri5 = 0, rk4 = 1 };
+// dopri5 and rk4: explicit; ros34pw2: linearly implicit (stiff systems, the Jacobian by forward
+// differences, cubic Hermite dense output); automatic: adaptive steps that start with dopri5 and
+// switch between the two as the stiffness asks (StiffnessSwitch).
+enum class Method { dopri5 = 0, rk4 = 1, ros34pw2 = 2, automatic = 3 };
 
+inline bool is_rosenbrock(Method m) { return m == Method::ros34pw2; }
+
+// The rule of Method::automatic, on the product h rho of the accepted step h and the spectral
+// radius rho of the Jacobian, against Dormand-Prince's stability bound, about 3.3 on the negative
+// real axis. On dopri5, h rho is Hairer's estimate from the two stages at t + h,
+// h |k7 - k6| / |x7 - x6| (Hairer & Wanner, Solving ODEs II, sec. IV.2, automatic stiffness
+// detection, as in their code dopri5; here in the error norm's weights): after 15 accepted steps with h rho > 3.0, within 10 % of the bound (the count cleared by
+// 6 steps below it), the step size is held by stability, not accuracy, and the integration goes on
+// with ros34pw2. On ros34pw2, rho is the power iteration's on the Jacobian it holds: after 15
+// accepted steps in a row with h rho < 1.5 the explicit method would be stable at twice these
+// steps, and the integration goes back to dopri5 (the gap between 3.0 and 1.5 keeps the two from
+// alternating).
+struct StiffnessSwitch {
+  static constexpr double kToImplicit = 3.0, kToExplicit = 1.5;
+  static constexpr int kSteps = 15, kClear = 6;
+  int above = 0, below = 0;
+  // After an accepted step with h rho = hr on the current method; true: switch.
+  bool on_explicit(double hr) {
+    if (hr > kToImplicit) {
+      below = 0;
+      if (++above >= kSteps) return reset();
+    } else if (++below >= kClear) {
+      above = 0;
+    }
+    return false;
+  }
+  bool on_implicit(double hr) {
+    if (hr < kToExplicit) {
+      if (++below >= kSteps) return reset();
+    } else {
+      below = 0;
+    }
+    return false;
+  }
+  bool reset() {
+    above = below = 0;
+    return true;
+  }
+};
+
+// The explicit method's tableau (an explicit method only).
 inline const Tableau& tableau(Method m) { return m == Method::rk4 ? classical_rk4() : dormand_prince54(); }
+
+inline const char* method_name(Method m) {
+  return m == Method::automatic ? "auto" : is_rosenbrock(m) ? ros34pw2().name : tableau(m).name;
+}
+
+inline bool has_error_estimate(Method m) { return m != Method::rk4; }
 
 // How to integrate: the method, its error tolerances (adaptive steps) or its fixed step, and the
 // step limit.
@@ -136,6 +189,9 @@ struct Solution {
   Status status = Status::success;
   std::string message = "integration finished";
   long nfev = 0, naccept = 0, nreject = 0;
+  long njev = 0;     // Jacobians formed (ros34pw2; their n evaluations each are counted in nfev)
+  long nswitch = 0;  // switches between dopri5 and ros34pw2 (automatic)
+  bool implicit_last = false;  // the last step was ros34pw2's
   double t_last = 0.0;
   std::vector<double> x_last;
 };
@@ -181,15 +237,22 @@ void rk_step(const Tableau& tab, F&& f, double t, const std::vector<double>& x, 
 // on the dense output by the Illinois method to ~1e-13 relative in t.
 inline Solution integrate(const Model& model, double V, double t0, const std::vector<double>& x0, double t1,
                           const Solver& opt, const SaveAt& save, const std::vector<Event>& events) {
-  const Tableau& tab = tableau(opt.method);
+  const bool automatic = opt.method == Method::automatic;
+  bool implicit = is_rosenbrock(opt.method);  // the current method (automatic: switched by `stiffness`)
+  const Tableau& tab = tableau(implicit || automatic ? Method::dopri5 : opt.method);
   const bool fixed = opt.step > 0.0;
-  if (!fixed && tab.e.empty())
-    throw std::invalid_argument(std::string(tab.name) + " has no error estimate: give a fixed step");
-  const int n = model.n_states(), s = tab.stages;
+  if (!fixed && !has_error_estimate(opt.method))
+    throw std::invalid_argument(std::string(method_name(opt.method)) + " has no error estimate: give a fixed step");
+  if (fixed && automatic) throw std::invalid_argument("the automatic method takes adaptive steps: no fixed step");
+  const int n = model.n_states();
+  int s = implicit ? 1 : tab.stages;  // k[s] = f(t + h, xn)
   Solution sol;
   sol.n = n;
-  std::vector<double> x(x0), xn(n), tmp(n), xe(n), r1(n), r2(n), r3(n), r4(n), r5(n, 0.0);
-  std::vector<std::vector<double>> k(s + 1, std::vector<double>(n));  // k[s] = f(t + h, xn)
+  std::vector<double> x(x0), xn(n), tmp(n), xe(n), r1(n), r2(n), r3(n), r4(n), r5(n, 0.0), err_w(n, 0.0);
+  std::unique_ptr<WStepper> w;  // the Rosenbrock-W stepper (implicit)
+  if (implicit || automatic) w = std::make_unique<WStepper>(ros34pw2(), n);
+  std::vector<std::vector<double>> k(tab.stages + 1, std::vector<double>(n));
+  StiffnessSwitch stiffness;
   double t = t0;
   auto f = [&](double tt, const std::vector<double>& xx, std::vector<double>& out) {
     model.rhs(tt, xx.data(), V, out.data());
@@ -207,6 +270,8 @@ inline Solution integrate(const Model& model, double V, double t0, const std::ve
     sol.message = msg;
     sol.t_last = t;
     sol.x_last = x;
+    sol.njev = w ? w->jacobians() : 0;
+    sol.implicit_last = implicit;
     return sol;
   };
   auto at_t = [&] { return " at t = " + number_text(t); };
@@ -239,7 +304,7 @@ inline Solution integrate(const Model& model, double V, double t0, const std::ve
 
     // Step-size control (Hairer et al. II.4): PI controller, exponents over q + 1.
     constexpr double safety = 0.9, fac_min = 0.2, fac_max = 10.0;
-    const double p = tab.error_order + 1.0;
+    double p = (implicit ? w->method().error_order : tab.error_order) + 1.0;
     std::string last_domain_error;
     double err_prev = 1e-4;
     bool rejected_last = false;
@@ -263,7 +328,12 @@ inline Solution integrate(const Model& model, double V, double t0, const std::ve
       // a rejected adaptive step; if the step size then underflows, or the step is fixed, the
       // model's message is reported. An accepted step never evaluates the model outside its domain.
       try {
-        rk_step(tab, f, t, x, h, k, tmp, xn);
+        if (implicit) {
+          if (w->jacobian_due(rejected_last)) w->form_jacobian(f, t, x, k[0]);
+          w->step(f, t, x, k[0], h, xn, err_w);
+        } else {
+          rk_step(tab, f, t, x, h, k, tmp, xn);
+        }
         if (fixed && !detail::all_finite(xn)) {
           t = t_new;
           x = xn;
@@ -286,7 +356,7 @@ inline Solution integrate(const Model& model, double V, double t0, const std::ve
         bool finite = true;
         for (int i = 0; i < n; ++i) {
           const double sc = opt.atol + opt.rtol * std::max(std::fabs(x[i]), std::fabs(xn[i]));
-          const double ei = h * detail::weighted(tab.e, k, i) / sc;
+          const double ei = (implicit ? err_w[i] : h * detail::weighted(tab.e, k, i)) / sc;
           err += ei * ei;
           finite = finite && std::isfinite(xn[i]) && std::isfinite(k[s][i]);
         }
@@ -300,6 +370,19 @@ inline Solution integrate(const Model& model, double V, double t0, const std::ve
         }
       }
       ++sol.naccept;
+      if (implicit) w->accepted();
+      bool switch_method = false;
+      if (automatic && implicit) {
+        switch_method = stiffness.on_implicit(h * w->spectral_radius());
+      } else if (automatic) {  // Hairer's estimate from the stages 6 (state tmp) and 7 (xn), both at t + h
+        double num = 0.0, den = 0.0;  // in the error norm's scaling, so that small stiff states count
+        for (int i = 0; i < n; ++i) {
+          const double sc = opt.atol + opt.rtol * std::max(std::fabs(x[i]), std::fabs(xn[i]));
+          num += std::pow((k[s][i] - k[s - 1][i]) / sc, 2);
+          den += std::pow((xn[i] - tmp[i]) / sc, 2);
+        }
+        switch_method = den > 0.0 && stiffness.on_explicit(h * std::sqrt(num / den));
+      }
       // Dense output on [t, t_new]: DOPRI5's contd5, or the cubic Hermite interpolant (r5 = 0);
       // formed only for output times or events.
       const bool dense_used = !t_eval.empty() || !events.empty();
@@ -308,7 +391,7 @@ inline Solution integrate(const Model& model, double V, double t0, const std::ve
         r2[i] = xn[i] - x[i];
         r3[i] = h * k[0][i] - r2[i];
         r4[i] = r2[i] - h * k[s][i] - r3[i];
-        if (!tab.dense.empty()) r5[i] = h * detail::weighted(tab.dense, k, i);
+        r5[i] = !implicit && !tab.dense.empty() ? h * detail::weighted(tab.dense, k, i) : 0.0;
       }
       auto dense = [&](double tt, std::vector<double>& out) {
         const double th = (tt - t) / h, th1 = 1.0 - th;
@@ -353,6 +436,14 @@ inline Solution integrate(const Model& model, double V, double t0, const std::ve
         rejected_last = false;
         err_prev = std::max(err, 1e-4);
         h = std::min(h * fac, opt.max_step);
+      }
+      if (switch_method) {  // k[0] = f(t, x) serves either method
+        implicit = !implicit;
+        if (implicit) w->expire();
+        s = implicit ? 1 : tab.stages;
+        p = (implicit ? w->method().error_order : tab.error_order) + 1.0;
+        err_prev = 1e-4;
+        ++sol.nswitch;
       }
     }
   } catch (const ModelDomainError& e) {

@@ -1,5 +1,9 @@
 // A shooting segment for periodic orbits: the fixed-step Dormand-Prince flow x(tau) of x' = f(t, x; V)
-// from x0, and optionally its derivative with respect to x0 (and V), in one call.
+// from x0, and optionally its derivative with respect to x0 (and V), in one call. With the
+// Rosenbrock-W method (ShootingOptions::method = ros34pw2, stiff models) the flow is that
+// method's fixed steps and its derivative the central difference of the flow itself, column by
+// column (x0 +- fd_step e_c, V +- fd_step for the speed column): also the derivative of the
+// discrete map the residual evaluates, to O(fd_step^2).
 //
 // The derivative is that of the discrete flow itself (internal numerical differentiation, Bock 1981):
 // each stage's sensitivity dK_s = f_x(X_s) dX_s is the central difference of f along the stage's
@@ -33,6 +37,7 @@ struct ShootingOptions {
   bool speed_column = false;        // and d x(tau) / d V (with jacobian)
   std::vector<double> fd_step;      // difference step per column (n, or n + 1 with speed_column) [state unit, m/s]
   int threads = 1;                  // at most this many threads (1 for a model that is not thread-safe)
+  Method method = Method::dopri5;   // dopri5 or ros34pw2 (fixed steps either way)
 };
 
 struct ShootingResult {
@@ -81,8 +86,46 @@ class Sensitivities : public Model {
 
 // Integrates the base trajectory and the sensitivity columns [c0, c1) (c1 == c0: base only).
 // jac_out: row-major n x total columns, only the columns [c0, c1) written.
+// The ros34pw2 form of shooting_part: the flow, and the columns [c0, c1) by central differences of it.
+inline ShootingResult shooting_part_differenced(const Model& model, double V, const std::vector<double>& x0,
+                                                double tau, const ShootingOptions& opt, int c0, int c1, int total,
+                                                std::vector<double>& jac_out) {
+  const int n = model.n_states();
+  Solver solver;
+  solver.method = Method::ros34pw2;
+  solver.step = tau / opt.steps;
+  ShootingResult r;
+  r.n = n;
+  auto flow = [&](const std::vector<double>& x, double v, std::vector<double>& out) {
+    const Solution sol = integrate(model, v, 0.0, x, tau, solver, SaveAt{}, {});
+    r.nfev += sol.nfev;
+    if (sol.status != Status::success && r.status == Status::success) {
+      r.status = sol.status;
+      r.message = sol.message;
+    }
+    out = sol.x_last;
+  };
+  flow(x0, V, r.x_end);
+  std::vector<double> xp(x0), xm(x0), fp, fm;
+  for (int c = c0; c < c1 && r.status == Status::success; ++c) {
+    const double e = opt.fd_step[c];
+    if (c < n) {
+      xp[c] = x0[c] + e;
+      xm[c] = x0[c] - e;
+    }
+    flow(xp, c < n ? V : V + e, fp);
+    flow(xm, c < n ? V : V - e, fm);
+    if (c < n) xp[c] = xm[c] = x0[c];
+    for (int i = 0; i < n && r.status == Status::success; ++i)
+      jac_out[static_cast<size_t>(i) * total + c] = (fp[i] - fm[i]) / (2.0 * e);
+  }
+  if (r.status != Status::success) r.x_end.clear();
+  return r;
+}
+
 inline ShootingResult shooting_part(const Model& model, double V, const std::vector<double>& x0, double tau,
                                     const ShootingOptions& opt, int c0, int c1, int total, std::vector<double>& jac_out) {
+  if (is_rosenbrock(opt.method)) return shooting_part_differenced(model, V, x0, tau, opt, c0, c1, total, jac_out);
   const int n = model.n_states(), q = c1 - c0;
   const Sensitivities flow(model, c0, q, opt.fd_step);
   std::vector<double> y0(static_cast<size_t>(n) * (1 + q), 0.0);
