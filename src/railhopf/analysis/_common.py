@@ -16,6 +16,7 @@ from railhopf.models.base import ModelPlugin
 
 __all__ = ["check_varied", "VMIN_M_S", "VMAX_M_S", "SCAN_STEP_M_S", "SPEED_TOL_M_S", "RTOL", "ATOL", "T_SETTLE_S", "T_RECORD_S",
            "PERTURBATION", "MAX_AMPLITUDE", "WORKERS",
+           "INTEGRATORS", "INTEGRATOR", "check_integrator", "kernel_method",
            "initial_state", "default_coordinate", "check_speed_range", "check_tolerances"]
 
 #: Speed range searched for the linear critical speed (the Hopf point) [m/s].
@@ -27,6 +28,12 @@ SPEED_TOL_M_S = 1e-4
 #: Relative and absolute tolerances of the adaptive integrator (absolute in m and rad).
 RTOL = 1e-8
 ATOL = 1e-10
+#: The kernel's adaptive integrators (docs/integrators.md): "adaptive" Dormand-Prince 5(4) (the
+#: kernel's dopri5), "ros34pw2" the Rosenbrock-W method for stiff systems, and "auto": Dormand-Prince
+#: switching to ROS34PW2 and back as the step is held by stability or by accuracy (the rule of
+#: ``railhopf::StiffnessSwitch``).
+INTEGRATORS = ("adaptive", "ros34pw2", "auto")
+INTEGRATOR = "adaptive"
 #: Stepped and continuous ramps: transient discarded and time recorded at each speed [s], the
 #: coordinate's offset after a stationary speed [its unit], the displacement limit [m or rad].
 T_SETTLE_S = 20.0
@@ -42,6 +49,17 @@ def check_tolerances(rtol: float, atol: float) -> None:
     for name, v in (("rtol", rtol), ("atol", atol)):
         if not (v > 0 and math.isfinite(v)):
             raise InputError(f"{name} = {v:g} must be positive")
+
+
+def check_integrator(method: str) -> None:
+    """``method`` must name one of :data:`INTEGRATORS`."""
+    if method not in INTEGRATORS:
+        raise InputError(f"unknown integrator method '{method}' ({', '.join(INTEGRATORS)})")
+
+
+def kernel_method(method: str) -> str:
+    """The kernel Solver's name of an integrator of :data:`INTEGRATORS`."""
+    return "dopri5" if method == "adaptive" else method
 
 
 def initial_state(plugin: ModelPlugin, init: Mapping[str, float]) -> np.ndarray:

@@ -125,6 +125,7 @@ class ShootingProblem:
         self.speed, self.m, self.rtol, self.atol = speed, segments, rtol, atol
         self.n = len(plugin.states)
         self.steps = 0  # fixed steps per segment (0: adaptive)
+        self.method = "dopri5"  # the kernel's integrator: dopri5, or ros34pw2 for a stiff model (docs/integrators.md)
         self.threads = kernel_threads()
         self._cores: dict[float, object] = {}
         self.nfev = 0
@@ -150,7 +151,8 @@ class ShootingProblem:
         """The kernel's solution from x over t [s] at parameter p with events (fixed steps when ``steps``)."""
         if not t > 0:
             raise _FlowError(f"the period became {t * self.m:.3g} s at {self.parameter} = {p:.8g}")
-        solver = _core.Solver(step=t / self.steps) if self.steps else _core.Solver(rtol=self.rtol, atol=self.atol)
+        solver = (_core.Solver(method=self.method, step=t / self.steps) if self.steps
+                  else _core.Solver(method=self.method, rtol=self.rtol, atol=self.atol))
         sol = _core.integrate(self.core(p), self.speed_of(p), 0.0, x, t, solver=solver, events=events)
         self.nfev += int(sol.nfev)
         if sol.status != "success":
@@ -166,7 +168,8 @@ class ShootingProblem:
         speed_col = jacobian and self.parameter == SPEED
         r = _core.shooting_segment(
             self.core(p), self.speed_of(p), x, t, steps=self.steps, jacobian=jacobian, speed_column=speed_col,
-            fd_step=[] if fd_step is None else fd_step[:self.n + (1 if speed_col else 0)], threads=self.threads)
+            fd_step=[] if fd_step is None else fd_step[:self.n + (1 if speed_col else 0)], threads=self.threads,
+            method=self.method)
         self.nfev += int(r.nfev)
         if r.status == "interrupted":  # a stop request (request_stop): keep the branch so far
             raise _StopRequested(f"stopped on request at {self.parameter} = {p:.8g}")
@@ -182,7 +185,7 @@ class ShootingProblem:
         if not T > 0:
             raise _FlowError(f"the period became {T:.3g} s at {self.parameter} = {p:.8g}")
         sol = _core.integrate(self.core(p), self.speed_of(p), 0.0, x0, T,
-                              solver=_core.Solver(rtol=self.rtol, atol=self.atol))
+                              solver=_core.Solver(method=self.method, rtol=self.rtol, atol=self.atol))
         if sol.status != "success":
             raise _FlowError(f"integration failed at {self.parameter} = {p:.8g}: {sol.message or sol.status}")
         self.steps = max(40, int(np.ceil(STEP_FACTOR * int(sol.naccept) / self.m)))

@@ -28,8 +28,9 @@ from typing import Any, Literal
 import numpy as np
 
 from railhopf import _core
-from railhopf.analysis._common import (ATOL, MAX_AMPLITUDE, PERTURBATION, RTOL, T_RECORD_S, T_SETTLE_S, WORKERS,
-                                       check_speed_range, check_tolerances, default_coordinate, initial_state)
+from railhopf.analysis._common import (ATOL, INTEGRATOR, MAX_AMPLITUDE, PERTURBATION, RTOL, T_RECORD_S, T_SETTLE_S,
+                                       WORKERS, check_integrator, check_speed_range, kernel_method, check_tolerances,
+                                       default_coordinate, initial_state)
 from railhopf.errors import InputError
 from railhopf.executors import Executor, SerialExecutor, local_executor
 from railhopf.problem import Problem
@@ -352,6 +353,7 @@ class RampOptions:
     periodic_tol : float  relative tolerance of the Poincare points of a periodic motion [-]
     max_period : int  longest period (in Poincare points) classified as periodic
     chunk : int, optional  speeds per kernel call (None: from the number of speeds)
+    method : "adaptive" (Dormand-Prince 5(4)), "ros34pw2" or "auto", the integrator (docs/integrators.md)
     """
 
     vmin_m_s: float
@@ -371,6 +373,7 @@ class RampOptions:
     periodic_tol: float = 1e-3
     max_period: int = 8
     chunk: int | None = None
+    method: str = INTEGRATOR
 
     def check(self) -> np.ndarray:
         """The ramp's speeds [m/s]; one-line errors for settings out of range."""
@@ -390,6 +393,7 @@ class RampOptions:
         if self.workers < 1:
             raise InputError(f"workers = {self.workers} must be at least 1")
         check_tolerances(self.rtol, self.atol)
+        check_integrator(self.method)
         if not (self.periodic_tol > 0 and self.max_period >= 1):
             raise InputError(f"periodic_tol = {self.periodic_tol:g} must be positive and max_period = "
                              f"{self.max_period} at least 1")
@@ -430,11 +434,13 @@ def ramp(problem: Problem, opts: RampOptions, *, progress: Callable[[str, int], 
         limited=[plugin.states.index(c) for c in plugin.mode_coordinates], names=list(plugin.states),
         t_settle=t_settle, t_record=t_record, max_amplitude=max_amplitude, perturbation=perturbation,
         periodic_tol=opts.periodic_tol, max_period=opts.max_period, stop_on_failure=on_failure == "stop")
-    solver = _core.Solver(rtol=rtol, atol=atol)
+    solver = _core.Solver(method=kernel_method(opts.method), rtol=rtol, atol=atol)
     settings = {"vmin_m_s": vmin, "vmax_m_s": vmax, "step_m_s": step, "direction": direction,
                 "t_settle_s": t_settle, "t_record_s": t_record, "perturbation": perturbation,
                 "max_amplitude": max_amplitude, "on_failure": on_failure, "rtol": rtol, "atol": atol,
                 "init": dict(init or {})}
+    if opts.method != INTEGRATOR:  # recorded when not the default (the stored documents predate the option)
+        settings["method"] = opts.method
     directions = ["up", "down"] if direction == "both" else [direction]
     order = {"up": speeds, "down": speeds[::-1]}
     chunk = chunk or int(np.clip(math.ceil(speeds.size / 40), 1, 10))

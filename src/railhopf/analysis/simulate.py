@@ -9,7 +9,7 @@ from typing import Literal
 import numpy as np
 
 from railhopf import _core
-from railhopf.analysis._common import ATOL, RTOL, check_tolerances, initial_state
+from railhopf.analysis._common import ATOL, INTEGRATORS, RTOL, check_tolerances, initial_state, kernel_method
 from railhopf.errors import AnalysisError, InputError
 from railhopf.problem import Problem
 
@@ -133,8 +133,8 @@ def _check_settings(speed, t_end, output_dt, method, dt, rtol, atol) -> None:
         raise InputError(f"t-end {t_end:g} s must be positive")
     if not (output_dt > 0 and np.isfinite(output_dt)):
         raise InputError(f"output step {output_dt:g} s must be positive")
-    if method not in ("adaptive", "rk4"):
-        raise InputError(f"unknown method '{method}' (adaptive or rk4)")
+    if method not in INTEGRATORS + ("rk4",):
+        raise InputError(f"unknown method '{method}' ({', '.join(INTEGRATORS + ('rk4',))})")
     if method == "rk4" and not (dt > 0 and np.isfinite(dt)):
         raise InputError(f"step {dt:g} s must be positive")
     if method == "rk4" and output_dt > dt and abs(output_dt / dt - round(output_dt / dt)) > 1e-9 * output_dt / dt:
@@ -151,8 +151,10 @@ class SimulateOptions:
     t_end_s : float  [s], the end time
     init : mapping  state name -> initial value [SI] added to the model's equilibrium (zero for most
         models; the static deflections of wheelset-vertical), the equilibrium elsewhere
-    method : "adaptive" (Dormand-Prince 5(4), ``rtol``/``atol``, dense output) or "rk4" (classical
-        Runge-Kutta 4 with step ``dt_s``, as in Talingthaisong et al. (2023))
+    method : "adaptive" (Dormand-Prince 5(4), ``rtol``/``atol``, dense output), "ros34pw2"
+        (Rosenbrock-W, stiff systems), "auto" (the two switched as the stiffness asks,
+        docs/integrators.md) or "rk4" (classical Runge-Kutta 4 with step ``dt_s``, as in
+        Talingthaisong et al. (2023))
     output_dt_s : float  [s], output step
     dt_s : float  [s], RK4 step
     rtol, atol : float  relative and absolute (m, rad) tolerances of the adaptive integrator
@@ -164,7 +166,7 @@ class SimulateOptions:
     speed_m_s: float
     t_end_s: float
     init: Mapping[str, float] = field(default_factory=dict)
-    method: Literal["adaptive", "rk4"] = "adaptive"
+    method: Literal["adaptive", "ros34pw2", "auto", "rk4"] = "adaptive"
     output_dt_s: float = OUTPUT_DT_S
     dt_s: float = RK4_DT_S
     rtol: float = RTOL
@@ -214,10 +216,11 @@ def simulate_chunks(problem: Problem, opts: SimulateOptions) -> Iterator[Chunk]:
     first, t0 = 0, 0.0
     while first < size:
         last = min(size - 1, first + chunk_points - 1)
-        if method == "adaptive":
+        if method != "rk4":
             times = grid(first, last)
             t1 = float(times[-1]) if last < size - 1 else t_end
-            sol = _core.integrate(core, speed, t0, x, t1, solver=_core.Solver(rtol=rtol, atol=atol),
+            sol = _core.integrate(core, speed, t0, x, t1,
+                                  solver=_core.Solver(method=kernel_method(method), rtol=rtol, atol=atol),
                                   save_at=_core.SaveAt(t=times), keep_partial=True)
         else:
             steps = every * (last - first + (0 if first == 0 else 1)) if last < size - 1 else None
@@ -258,7 +261,8 @@ def simulate(problem: Problem, opts: SimulateOptions) -> Simulation:
     """Integrate from the state ``init`` (zeros elsewhere) at constant speed [m/s] to ``t_end`` [s].
 
     ``method="adaptive"``: Dormand-Prince 5(4) with tolerances ``rtol``/``atol``, output every
-    ``output_dt`` by dense output. ``method="rk4"``: classical Runge-Kutta 4 with step ``dt``
+    ``output_dt`` by dense output (``"ros34pw2"``, ``"auto"``: the stiff integrator, or the two
+    switched, docs/integrators.md). ``method="rk4"``: classical Runge-Kutta 4 with step ``dt``
     (as in Talingthaisong et al. 2023), output every ``output_dt``. An integrator failure ends the history where it
     happened with status "failed" and the integrator's message. Raises :class:`AnalysisError` on
     divergence (a mode coordinate beyond ``DIVERGENCE_BOUND`` m or rad) unless ``allow_divergence``

@@ -17,6 +17,7 @@ import numpy as np
 from rich.console import Console
 from rich.table import Table
 
+from railhopf.analysis._common import INTEGRATOR, INTEGRATORS
 from railhopf.budget import check_count, check_engine
 from railhopf.errors import InputError, RailhopfError
 from railhopf.io import check_outputs, clear_signalled, plain_json, raise_or_defer
@@ -28,7 +29,7 @@ __all__ = ["console", "model_options", "emit_json", "plain_json", "reports_error
            "progress_bar", "PlainProgress", "quantity_table", "speed_text", "interrupted_exit", "quiet_unraisable_hook",
            "FAILED_SPEEDS_EXIT",
            "DIVERGED_EXIT", "check_count", "MAX_SWEEP_POINTS", "MAX_SIMULATED_S", "yes_option", "scheduler_option",
-           "workers_option", "resume_option", "check_resume", "report_resumed", "parse_band", "track_run_options",
+           "workers_option", "integrator_option", "integrator_option_with_rk4", "resume_option", "check_resume", "report_resumed", "parse_band", "track_run_options",
            "track_run"]
 
 console = Console(stderr=True)
@@ -142,6 +143,25 @@ def report_resumed(what: str, from_store: int, total: int, out: str) -> None:
 
         click.echo(f"resumed: {from_store} of {total} {what} from {Path(out) / STORE_NAME}, {total - from_store} "
                    "computed", err=True)
+
+
+def integrator_option(f: Callable) -> Callable:
+    """``--method``: the integrator of the commands that integrate (docs/integrators.md); ``extra``:
+    further choices of one command (simulate's fixed-step rk4)."""
+    return _integrator_option(f, ())
+
+
+def _integrator_option(f: Callable, extra: tuple[str, ...]) -> Callable:
+    return click.option("--method", "method", type=click.Choice(INTEGRATORS + extra), default=INTEGRATOR,
+                        show_default=True,
+                        help="Integrator: adaptive (Dormand-Prince 5(4)), ros34pw2 (Rosenbrock-W, stiff systems), "
+                             "auto (Dormand-Prince, switching to ros34pw2 while the step is held by stability)"
+                             + "".join(f", {e}" for e in extra) + ".")(f)
+
+
+def integrator_option_with_rk4(f: Callable) -> Callable:
+    """:func:`integrator_option` with simulate's fixed-step rk4 (step --dt)."""
+    return _integrator_option(f, ("rk4",))
 
 
 def workers_option(f: Callable) -> Callable:

@@ -17,7 +17,7 @@ from railhopf.analysis.ramp import Ramp, RampOptions, ramp, ramp_speeds
 from railhopf.budget import check_engine, check_steps
 from railhopf.cli._common import (FAILED_SPEEDS_EXIT, MAX_SIMULATED_S, check_count, checks_outputs, emit_json,
                                   interrupted_exit, model_options, plain_json, progress_bar, quantity_table,
-                                  reports_errors, scheduler_option, speed_text, yes_option)
+                                  reports_errors, scheduler_option, speed_text, yes_option, integrator_option)
 from railhopf.executors import make_executor
 from railhopf.io import save_figure, write_csv, write_json
 from railhopf.models.parameters import parse_assignments
@@ -75,6 +75,7 @@ def write_ramp(r: Ramp, outdir: Path) -> None:
               help="After a failed speed: stop the branch, or go on from the equilibrium.")
 @click.option("--rtol", default=RTOL, show_default=True, help="Relative tolerance.")
 @click.option("--atol", default=ATOL, show_default=True, help="Absolute tolerance.")
+@integrator_option
 @click.option("--workers", default=WORKERS, show_default=True,
               help="2: up and down ramps in parallel; 1: one after the other.")
 @scheduler_option
@@ -87,7 +88,7 @@ def write_ramp(r: Ramp, outdir: Path) -> None:
 @reports_errors
 @checks_outputs(plots=("plot",), dirs={"out": ("ramp.csv", "poincare.csv", "ramp.json")})
 def ramp_command(problem, vmin, vmax, step, direction, t_settle, t_record, coordinate, init,
-                 perturbation, max_amplitude, on_failure, rtol, atol, workers, scheduler, out, plot, yes,
+                 perturbation, max_amplitude, on_failure, rtol, atol, method, workers, scheduler, out, plot, yes,
                  as_json) -> None:
     """Raise and lower the speed in steps, carrying the state on: amplitudes, Poincare points, landmarks."""
     plugin, pset = problem.plugin, problem.params
@@ -119,7 +120,7 @@ def ramp_command(problem, vmin, vmax, step, direction, t_settle, t_record, coord
     try:
         with make_executor(scheduler, workers) if scheduler else contextlib.nullcontext() as ex:
             opts = RampOptions(vmin, vmax, step, direction, t_settle, t_record, coordinate, parse_assignments(init),
-                               perturbation, max_amplitude, on_failure, workers, rtol, atol)
+                               perturbation, max_amplitude, on_failure, workers, rtol, atol, method=method)
             r = ramp(problem, opts, progress=advance, on_update=stream if outdir else None, executor=ex)
     finally:
         if started:

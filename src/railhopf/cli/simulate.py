@@ -13,7 +13,7 @@ from railhopf.analysis._common import ATOL, RTOL
 from railhopf.analysis.simulate import (MAX_HISTORY_POINTS, OUTPUT_DT_S, RK4_DT_S, SimulateOptions, Simulation,
                                        SimulationSummary,
                                        derailment_quotients, output_points, simulate_chunks)
-from railhopf.cli._common import (DIVERGED_EXIT, check_count, checks_outputs, emit_json, interrupted_exit,
+from railhopf.cli._common import (DIVERGED_EXIT, integrator_option_with_rk4, check_count, checks_outputs, emit_json, interrupted_exit,
                                   model_options, progress_bar, reports_errors, yes_option)
 from railhopf.errors import InputError
 from railhopf.io import CsvStream, check_outputs, save_figure
@@ -28,7 +28,7 @@ MAX_OUTPUT_POINTS = 1e8
 @click.option("--speed", required=True, type=float, help="Forward speed [m/s].")
 @click.option("--t-end", default=10.0, show_default=True, help="Simulated time [s].")
 @click.option("--init", "init", multiple=True, metavar="STATE=VALUE", help="Initial state (repeatable; SI units).")
-@click.option("--method", type=click.Choice(["adaptive", "rk4"]), default="adaptive", show_default=True)
+@integrator_option_with_rk4
 @click.option("--dt", default=RK4_DT_S, show_default=True, help="RK4 step [s].")
 @click.option("--output-dt", default=OUTPUT_DT_S, show_default=True, help="Output interval [s].")
 @click.option("--rtol", default=RTOL, show_default=True, help="Adaptive: relative tolerance (positive).")
