@@ -43,6 +43,7 @@ nav:
       - Stability report: report.md
       - Speed ramps: ramp.md
       - Periodic orbits: continuation.md
+      - Integrators: integrators.md
       - Contact geometry: contact.md
       - Track irregularities: track.md
       - Running indices: indices.md
