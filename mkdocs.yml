@@ -66,6 +66,7 @@ nav:
       - Stability report: report.md
       - Speed ramps: ramp.md
       - Periodic orbits: continuation.md
+      - Integrators: integrators.md
       - Contact geometry: contact.md
       - Creep laws: creep.md
       - Vehicles as data: vehicles.md
