@@ -1,5 +1,6 @@
 """Write the vehicle descriptions of the hand-written models (data/vehicles/cooperrider-description.toml,
-srt6-description.toml, car17-vehicle1.toml, car17-vehicle2.toml) from their parameter sets, each value citing the set's
+srt6-description.toml, car17-vehicle1.toml, car17-vehicle2.toml, car50-vehicle1.toml, car50-vehicle2.toml) from their
+parameter sets, each value citing the set's
 source. Run from the repository root: ``python tools/write_vehicle_descriptions.py``. The
 descriptions are data: this script only spares transcribing the same numbers twice by hand.
 """
@@ -178,6 +179,86 @@ def car17(pset: str, variant: bool = False) -> str:
             w.element(f"anti_roll_bar_{m}", "anti_roll_bar", "car", f"frame{m}")
     return "\n".join(w.lines) + "\n"
 
+#: car50's rotary arms (seed 004 gives their mass and inertia, not their geometry): the arm's length from its
+#: pivot on the frame to the axle box [m], and the radial stiffness of the axle-box node joining the arm to the
+#: axle [N/m]; both assumed, labelled so in the descriptions.
+ARM_LENGTH, NODE_STIFFNESS = 0.5, 5.0e7
+ARM = {"vehicle1": (48.2, [0.7, 2.8, 2.6]), "vehicle2": (66.7, [0.3, 2.0, 2.0])}  # M_zb [kg], I_zb [kg m^2]
+
+
+def car50(pset: str) -> str:
+    """Seed 004's 50-DOF vehicle: car17's bodies, geometry and suspension, every body in six coordinates
+    (wheelsets in y and yaw until their vertical freedom comes), eight rotary arms pivoting on the frames."""
+    v, s, doc = _load("car17", pset)
+    r0 = 0.43 if pset == "vehicle1" else 0.46
+    vehicle = "VEHICLE 1" if pset == "vehicle1" else "VEHICLE 2"
+    lc, lb, dp, ds, dd = v["lc"], v["lb"], v["dp"], v["ds"], v["dd"]
+    zb = r0 + v["hbp"]
+    zs = zb + v["hbs"]
+    zc = zs + v["hcs"]
+    geo = f"car17 parameter set {pset}: lc, lb, dp, ds, dd, hcs, hbs, hbp; axle at r0 = {r0} m (the contact table's)"
+    table2 = f"car17 paper, Table 2 ({vehicle})"
+    arm_geo = (f"assumed: the arm {ARM_LENGTH} m long from its pivot on the frame (inboard, at axle height) to its "
+               "axle box, its centre of gravity at the axle box; the car17 paper gives no arm geometry")
+    w = Writer()
+    w.add(f"# car50 {pset}: the car17 paper's 50-DOF SIMPACK vehicle ({vehicle}) as a vehicle description: car body,",
+          "# two frames, four wheelsets, eight rotary arms (docs/models/car50.md); car17's masses, geometry and",
+          "# suspension; written by tools/write_vehicle_descriptions.py.",
+          f'name = "car50-{pset}"',
+          f'description = "car50 {pset}: the car17 paper\'s 50-DOF vehicle ({vehicle}), car body and frames in six '
+          'coordinates, eight axle-box rotary arms in pitch, four wheelsets in y and yaw (z and roll held)"')
+    w.add(f'contact = "{doc["contact"]}"')
+    w.wheel_rail(v, s, False)
+    six = ["x", "y", "z", "roll", "pitch", "yaw"]
+    car_points = {}
+    for m, x in ((1, lc), (2, -lc)):
+        car_points |= {f"s{m}l": [x, ds, zs], f"s{m}r": [x, -ds, zs], f"d{m}l": [x, dd, zs], f"d{m}r": [x, -dd, zs]}
+    w.body("body", "car", (v["Mc"], s["Mc"]), ([v["Icx"], v["Icy"], v["Icz"]], s["Icx"]), [0.0, 0.0, zc],
+           six, car_points, geo)
+    axles = ((1, lc + lb, 1.0), (2, lc - lb, -1.0), (3, -lc + lb, 1.0), (4, -lc - lb, -1.0))
+    for m, x in ((1, lc), (2, -lc)):
+        pts = {f"s{lr}": [x, sy, zs] for lr, sy in (("l", ds), ("r", -ds))}
+        pts |= {f"d{lr}": [x, sy, zs] for lr, sy in (("l", dd), ("r", -dd))}
+        for n, xa, t in axles[2 * m - 2:2 * m]:
+            for lr, y in (("l", dp), ("r", -dp)):
+                pts |= {f"p{n}{lr}": [xa, y, r0], f"a{n}{lr}": [xa - t * ARM_LENGTH, y, r0]}
+        w.body("body", f"frame{m}", (v["Mb"], s["Mb"]), ([v["Ibx"], v["Iby"], v["Ibz"]], s["Ibx"]), [x, 0.0, zb],
+               six, pts, geo)
+    mass, inertia = ARM[pset]
+    for n, xa, _ in axles:
+        m = (n + 1) // 2
+        for lr, y in (("l", dp), ("r", -dp)):
+            w.add("", "[[link]]", f'name = "arm{n}{lr}"', f'parent = "frame{m}"', f'pivot = "a{n}{lr}"', 'axis = "y"',
+                  f"mass = {_entry(mass, 'kg', table2 + ': M_zb, rotary arm with its axle box')}",
+                  f"inertia = {_entry(inertia, 'kg m^2', table2 + ': I_zbx, I_zby, I_zbz')}",
+                  f"cg = {_entry([xa, y, r0], 'm', arm_geo)}", "[link.points]", f"box = {_entry([xa, y, r0], 'm')}")
+    for n, xa, _ in axles:
+        w.body("wheelset", f"w{n}", (v["Mw"], s["Mw"]), ([v["Iwz"], v["Iwy"], v["Iwz"]],
+               s["Iwz"] + "; roll inertia taken equal to Iwz, as Table 2 gives I_wx = I_wz"),
+               [xa, 0.0, r0], ["y", "yaw"], {"left": [xa, dp, r0], "right": [xa, -dp, r0]}, geo,
+               (f"radius = {_entry(r0, 'm', 'the contact table ' + doc['contact'])}",
+                f"half_gauge = {_entry(0.75, 'm', 'nominal half distance of the contact points')}"))
+    w.group("axle_box", "spring-damper", {"kx": (v["Kpx"], "N/m", s["Kpx"] + " (car17's primary kx, at the node)"),
+            "ky": (v["Kpy"], "N/m", s["Kpy"] + " (car17's primary ky, at the node)"),
+            "kz": (NODE_STIFFNESS, "N/m", "assumed: radial stiffness of a rotary arm's axle-box node")})
+    w.group("primary", "spring-damper", {"kz": (v["Kpz"], "N/m", s["Kpz"]), "cz": (v["Cpz"], "N s/m", s["Cpz"])})
+    w.group("secondary", "spring-damper", {"kx": (v["Ksx"], "N/m", s["Ksx"]), "ky": (v["Ksy"], "N/m", s["Ksy"]),
+            "kz": (v["Ksz"], "N/m", s["Ksz"]), "cy": (v["Csy"], "N s/m", s["Csy"]),
+            "cz": (v["Csz"], "N s/m", s["Csz"])})
+    w.group("yaw_damper", "series", {"k": (v["kd"], "N/m", s["kd"]), "F0": (v["F0"], "N", s["F0"]),
+            "v0": (v["c0"], "m/s", s["c0"]), "c2": (v["c2"], "N s/m", s["c2"])})
+    for n in (1, 2, 3, 4):
+        m = (n + 1) // 2
+        for side, lr in (("left", "l"), ("right", "r")):
+            w.element(f"axle_box_{n}{lr}", "axle_box", f"w{n}.{side}", f"arm{n}{lr}.box")
+            w.element(f"primary_{n}{lr}", "primary", f"arm{n}{lr}.box", f"frame{m}.p{n}{lr}")
+    for m in (1, 2):
+        for lr in "lr":
+            w.element(f"secondary_{m}{lr}", "secondary", f"car.s{m}{lr}", f"frame{m}.s{lr}")
+        for lr in "rl":
+            w.element(f"yaw_damper_{m}{lr}", "yaw_damper", f"car.d{m}{lr}", f"frame{m}.d{lr}", "x")
+    return "\n".join(w.lines) + "\n"
+
 
 def srt6() -> str:
     v, s, doc = _load("srt6", "srt")
@@ -346,6 +427,8 @@ def main() -> int:
         (out / f"car17-{pset}.toml").write_text(car17(pset))
     (out / "car17-vehicle1-arb.toml").write_text(car17("vehicle1", variant=True))
     (out / "dytsi-cooperrider.toml").write_text(dytsi())
+    for pset in ("vehicle1", "vehicle2"):
+        (out / f"car50-{pset}.toml").write_text(car50(pset))
     return 0
 
 

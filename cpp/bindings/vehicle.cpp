@@ -34,6 +34,11 @@ railhopf::vehicle::Body body_of(const py::dict& d) {
   if (free.size() != 6) throw py::value_error("body " + b.name + ": free needs 6 flags");
   for (int i = 0; i < 6; ++i) b.free[i] = free[i];
   b.wheelset = d["wheelset"].cast<int>();
+  if (d.contains("parent")) {  // a link (docs/vehicles.md, "Links")
+    b.parent = d["parent"].cast<int>();
+    b.pivot = vec3(d["pivot"]);
+    b.axis = d["axis"].cast<int>();
+  }
   return b;
 }
 
@@ -116,7 +121,24 @@ void register_vehicle(py::module_& m) {
           },
           py::arg("positions"), py::arg("rates"),
           "Generalised forces [N, N m] of the elements on every body's x y z roll pitch yaw at the given positions "
-          "and rates (6 per body); series elements act as their dampers alone.")
+          "and rates (6 per body; a link's rotation relative to its parent in slot 3 + axis); series elements act as "
+          "their dampers alone.")
+      .def(
+          "mass_matrix",
+          [](const Assembler& self) {
+            const auto M = self.mass_matrix();
+            const auto n = static_cast<py::ssize_t>(6 * self.bodies().size());
+            return py::array_t<double>({n, n}, M.data());
+          },
+          "The mass matrix [kg, kg m, kg m^2] in the coordinates of element_forces (6 per body; a link's rotation "
+          "in slot 3 + axis, its other rows and columns zero).")
+      .def(
+          "gravity_forces",
+          [](const Assembler& self, double g) {
+            const auto Q = self.gravity_forces(g);
+            return py::array_t<double>(static_cast<py::ssize_t>(Q.size()), Q.data());
+          },
+          py::arg("g"), "Generalised gravity forces [N, N m] in the coordinates of element_forces.")
       .def(
           "set_track",
           [](Assembler& self, std::shared_ptr<railhopf::TrackInput> track) {

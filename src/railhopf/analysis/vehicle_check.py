@@ -65,14 +65,6 @@ class VehicleCheck:
     status: str = "ok"
 
 
-def _mass_matrix(plugin: VehiclePlugin, values: dict[str, float], body: str) -> np.ndarray:
-    v = {k: values.get(f"{body}.{k}", 0.0) for k in ("mass", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
-    M = np.zeros((6, 6))
-    M[:3, :3] = np.eye(3) * v["mass"]
-    M[3:, 3:] = [[v["Ixx"], v["Ixy"], v["Ixz"]], [v["Ixy"], v["Iyy"], v["Iyz"]], [v["Ixz"], v["Iyz"], v["Izz"]]]
-    return M
-
-
 def _stiffness(core, n: int, columns: list[int], h: float) -> np.ndarray:
     """-dQ/dq of the element forces Q (6 per body) at rest, for the coordinates ``columns``."""
     K = np.zeros((6 * n, len(columns)))
@@ -103,15 +95,15 @@ def vehicle_check(problem: Problem, opts: VehicleCheckOptions = VehicleCheckOpti
     d, values, core = plugin.vehicle, problem.values, problem.core()
     n = len(d.bodies)
     suspended = [i for i, b in enumerate(d.bodies) if not b.wheelset]
-    columns = [6 * i + k for i in suspended for k in range(6)]
-    labels = [f"{d.bodies[i].name} {_MOTION[dof]}" for i in suspended for dof in DOFS]
+    # Every suspended body in its six coordinates, a link in its rotation (the kernel's coordinates).
+    dofs = {i: [DOFS.index(x) for x in d.bodies[i].free] if d.bodies[i].parent else range(6) for i in suspended}
+    columns = [6 * i + k for i in suspended for k in dofs[i]]
+    labels = [f"{d.bodies[i].name} {_MOTION[DOFS[k]]}" for i in suspended for k in dofs[i]]
     K_all = _stiffness(core, n, columns, opts.step_m)
     K = K_all[columns]
-    M = scipy.linalg.block_diag(*[_mass_matrix(plugin, values, d.bodies[i].name) for i in suspended])
+    M = np.asarray(core.mass_matrix())[np.ix_(columns, columns)]
     masses = {b.name: values[f"{b.name}.mass"] for b in d.bodies}
-    gravity = np.zeros(6 * n)
-    for i, b in enumerate(d.bodies):
-        gravity[6 * i + 2] = -masses[b.name] * d.gravity
+    gravity = np.asarray(core.gravity_forces(d.gravity))
     # Coordinates no element holds (a zero row of the stiffness) carry no static load: their weight is left out.
     held = np.abs(K).max(axis=1) > 0
     unsupported = [labels[j] for j in range(len(columns)) if not held[j]]
@@ -134,8 +126,10 @@ def vehicle_check(problem: Problem, opts: VehicleCheckOptions = VehicleCheckOpti
     wheel_loads = np.array(loads)
     reference = float(Q[2::6].sum())  # the net upward force of the elements: what the track frame holds
     body_modes = {}
-    for k, i in enumerate(suspended):
-        block = slice(6 * k, 6 * k + 6)
+    start = 0
+    for i in suspended:
+        block = slice(start, start + len(dofs[i]))
+        start += len(dofs[i])
         body_modes[d.bodies[i].name] = _modes(K[block, block], M[block, block], labels[block], 6)
     return VehicleCheck(d.name, plugin.degrees_of_freedom, plugin.coordinates, masses, total,
                         tuple(b.name for b in d.wheelsets), wheel_loads,

@@ -83,6 +83,8 @@ class Body:
     half_gauge: float = math.nan  #: half distance of the contact points (wheelsets) [m]
     contact: str | None = None  #: the wheelset's own contact source
     role: str = ""  #: "car body" or "frame": which acceleration outputs it gives (docs/vehicles.md)
+    parent: str = ""  #: a link: the body it pivots on (docs/vehicles.md, "Links")
+    pivot: str = ""  #: a link: the point of its parent it pivots about
 
 
 @dataclass(frozen=True)
@@ -262,14 +264,44 @@ def _triangle(principal: np.ndarray) -> str | None:
     return None
 
 
-def _body(reader: _Reader, table: Mapping[str, Any], taken: set[str], wheelset: bool) -> Body:
-    kind = "wheelset" if wheelset else "body"
+#: A link's rotation axis and its coordinate.
+_LINK_AXES = {"x": "roll", "y": "pitch", "z": "yaw"}
+
+
+def _link(reader: _Reader, table: Mapping[str, Any], where: tuple[str, ...], bodies: Mapping[str, Body]
+          ) -> tuple[list[str], dict[str, Any]]:
+    """A link's parent (a body, not a wheelset or link), pivot (a point of the parent) and axis: its one
+    coordinate (the rotation about the axis) and the Body fields."""
+    parent = table.get("parent")
+    if not isinstance(parent, str) or parent not in bodies or bodies[parent].wheelset or bodies[parent].parent:
+        names = [b.name for b in bodies.values() if not (b.wheelset or b.parent)]
+        raise reader.fail(where, "parent", f"{parent!r} names no body a link can pivot on (bodies: {', '.join(names)})")
+    pivot = table.get("pivot")
+    points = bodies[parent].points
+    if not isinstance(pivot, str) or pivot not in points:
+        raise reader.fail(where, "pivot", f"{pivot!r} is no point of body '{parent}' (points: {', '.join(points)})")
+    axis = table.get("axis")
+    if axis not in _LINK_AXES:
+        raise reader.fail(where, "axis", f"{axis!r} must be x, y or z (the link rotates about it through its pivot)")
+    if "free" in table:
+        raise reader.fail(where, "free", f"a link has one coordinate, its rotation about its axis ({axis}); no 'free'")
+    return [_LINK_AXES[axis]], {"parent": parent, "pivot": pivot}
+
+
+def _body(reader: _Reader, table: Mapping[str, Any], taken: set[str], wheelset: bool,
+          links_to: Mapping[str, Body] | None = None) -> Body:
+    kind = "wheelset" if wheelset else "link" if links_to is not None else "body"
     name = _name(reader, (kind,), table, taken)
     where = (kind, name)
     reader.parameter(table, where, "mass", f"{name}.mass", "kg", "positive", f"{name}: mass")
     full = _inertia(reader, table, where, name)
     cg = _vector(reader, table, where, "cg")
-    free = table.get("free", [])
+    extra: dict[str, Any] = {}
+    if links_to is not None:
+        free, link = _link(reader, table, where, links_to)
+        extra.update(link)
+    else:
+        free = table.get("free", [])
     if not isinstance(free, list) or any(d not in DOFS for d in free) or len(set(free)) != len(free):
         raise reader.fail(where, "free", f"{free!r} must list distinct coordinates of {', '.join(DOFS)}")
     points: dict[str, tuple[float, float, float]] = {"cg": cg}
@@ -280,9 +312,13 @@ def _body(reader: _Reader, table: Mapping[str, Any], taken: set[str], wheelset: 
         if key in points:
             raise reader.fail(where, key, f"duplicate point name '{key}'")
         points[key] = _vector(reader, raw_points, where, key)
-    extra: dict[str, Any] = {}
+        for axis, value in zip("xyz", points[key]):  # a parameter: --set car.d1l.y=1.65 moves the point
+            par = f"{name}.{key}.{axis}"
+            reader.parameters.append(Parameter(par, "m", f"{name}: point {key}, {axis} coordinate", "any"))
+            reader.values[par] = value
+            reader.sources[par] = str(raw_points[key].get("source", ""))
     role = table.get("role", "")
-    if role not in ("", "car body", "frame") or (role and wheelset):
+    if role not in ("", "car body", "frame") or (role and (wheelset or links_to is not None)):
         raise reader.fail(where, "role", f"{role!r} must be 'car body' or 'frame' (bodies only)")
     extra["role"] = role
     if wheelset:
@@ -408,6 +444,7 @@ def _elements(reader: _Reader, doc: Mapping[str, Any], bodies: Mapping[str, Body
             raise reader.fail(where, "b", f"joins body '{a.partition('.')[0]}' to itself")
         used.update({a.partition(".")[0], b.partition(".")[0]})
         out.append(Element(name, kind, a, b, group, _direction(reader, table, where), characteristic, law))
+    used.update(b.parent for b in bodies.values() if b.parent)  # a parent is connected to its links
     for body in bodies.values():
         if not body.wheelset and body.name not in used:
             raise reader.fail(("body", body.name), "name", f"body '{body.name}' is connected to nothing")
@@ -431,6 +468,7 @@ def load_description(path: str | Path) -> Description:
         raise reader.fail((), "contact", f"must name a contact source, got {contact!r}")
     taken: set[str] = set()
     bodies = [_body(reader, t, taken, False) for t in doc.get("body", [])]
+    bodies += [_body(reader, t, taken, False, {b.name: b for b in bodies}) for t in doc.get("link", [])]
     bodies += [_body(reader, t, taken, True) for t in doc.get("wheelset", [])]
     if not any(b.wheelset for b in bodies):
         raise reader.fail((), "wheelset", "a vehicle needs at least one [[wheelset]]")
@@ -476,7 +514,15 @@ def acceleration_outputs(d: Description) -> list[dict]:
     return out
 
 
+def _point(d: Description, values: Mapping[str, float], body: str, point: str) -> list[float]:
+    """The rest position [m] of ``body.point``: its parameters ``body.point.x`` ... (the centre of gravity: the file's)."""
+    if point == "cg":
+        return list(d.body(body).cg)
+    return [values[f"{body}.{point}.{axis}"] for axis in "xyz"]
+
+
 def _kernel_bodies(d: Description, values: Mapping[str, float]) -> list[dict]:
+    index = {b.name: i for i, b in enumerate(d.bodies)}
     out = []
     wheelset = 0
     for b in d.bodies:
@@ -484,6 +530,9 @@ def _kernel_bodies(d: Description, values: Mapping[str, float]) -> list[dict]:
         inertia = [v["Ixx"], v["Ixy"], v["Ixz"], v["Ixy"], v["Iyy"], v["Iyz"], v["Ixz"], v["Iyz"], v["Izz"]]
         out.append({"name": b.name, "mass": values[f"{b.name}.mass"], "inertia": inertia, "cg": list(b.cg),
                     "free": [dof in b.free for dof in DOFS], "wheelset": wheelset if b.wheelset else -1})
+        if b.parent:  # a link: its rotation about the axis of its one coordinate, through the pivot
+            out[-1].update(parent=index[b.parent], pivot=_point(d, values, b.parent, b.pivot),
+                           axis=DOFS.index(b.free[0]) - 3)
         wheelset += b.wheelset
     return out
 
@@ -499,7 +548,7 @@ def _kernel_elements(d: Description, values: Mapping[str, float]) -> list[dict]:
                 ends.append((-1, [0.0, 0.0, 0.0]))
             else:
                 b = d.body(body)
-                p = b.points[point or "cg"]
+                p = _point(d, values, body, point or "cg")
                 ends.append((index[body], [p[i] - b.cg[i] for i in range(3)]))
         g = {k: values.get(f"{e.group}.{k}", 0.0) for k in ("kx", "ky", "kz", "cx", "cy", "cz", "k", "c")}
         code = _KINDS[e.kind][0]

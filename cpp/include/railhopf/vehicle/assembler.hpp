@@ -12,12 +12,24 @@
 // model has no geometric stiffness). The held coordinates stay zero, except a wheelset's roll,
 // which follows its contact geometry (the source's roll angle, as in cooperrider and car17).
 //
+// Links with one degree of freedom (axle-box rotary arms; docs/vehicles.md, "Links"): a body whose
+// motion is its parent's motion at the pivot plus a rotation beta about one track axis a through the
+// pivot p. With c_P, c_L the rest positions of the parent's and the link's centres of gravity:
+//   theta_L = theta_P + beta a,   t_L = t_P + theta_P x (c_L - c_P) + beta a x (c_L - p),
+// i.e. the link's six motions are q_L = J q_P + g beta (q = x y z roll pitch yaw). Its coordinate is
+// beta; by virtual work its generalised force is g . Q_L = a . (M_L + (c_L - p) x F_L) (the moment
+// about the pivot axis) and the parent receives J^T Q_L (the link's force and moment moved to the
+// parent's centre of gravity). The mass matrix is sum_b B_b^T M_b B_b over the bodies' maps B_b from
+// the coordinates to their six motions: symmetric and constant (small angles), inverted once.
+//
 // States: the free coordinates (body by body, in the order x y z roll pitch yaw), their rates, the
 // internal states of the series elements (elongation of the damper [m]; unused, relaxing to zero, when
 // the series stiffness is 0: the damper rigidly attached), then one spin state per
 // wheelset (deviation of its rotation speed from V / r0 [rad/s]; a state with spin = 2).
 #pragma once
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -41,6 +53,9 @@ struct Body {
   Vec3 cg{0, 0, 0};                                // rest position of the centre of gravity [m]
   std::array<bool, 6> free{};                      // x y z roll pitch yaw
   int wheelset = -1;                               // index into the wheelsets, -1: not a wheelset
+  int parent = -1;                                 // a link: the index of the body it pivots on, -1: not a link
+  Vec3 pivot{0, 0, 0};                             // a link: rest position of its pivot [m]
+  int axis = 1;                                    // a link: its rotation axis (0 x, 1 y, 2 z); free[3 + axis]
 };
 
 struct Wheelset {
@@ -82,11 +97,14 @@ class Assembler : public Model, public TrackDriven {
     if (static_cast<int>(bodies_.size()) > kMaxBodies)
       throw std::invalid_argument("at most " + std::to_string(kMaxBodies) + " bodies");
     spin_ = spin_mode(wr_.spin);
-    for (Body& b : bodies_) {
+    for (int ib = 0; ib < static_cast<int>(bodies_.size()); ++ib) {
+      const Body& b = bodies_[ib];
       if (!(b.mass > 0.0)) throw std::invalid_argument("body " + b.name + ": mass must be positive");
+      if (b.parent >= 0) check_link(ib);
       for (int d = 0; d < 6; ++d) coord_.push_back(b.free[d] ? n_coords_++ : -1);
       rotation_inverse_.push_back(free_inverse(b));
     }
+    if (!links_.empty()) invert_mass();
     for (Element& e : elements_) {
       e.check();
       for (int b : {e.body_a, e.body_b})
@@ -121,6 +139,42 @@ class Assembler : public Model, public TrackDriven {
   const std::vector<Body>& bodies() const { return bodies_; }
   const std::vector<Element>& elements() const { return elements_; }
   const std::vector<Wheelset>& wheelsets() const { return wheelsets_; }
+
+  // The mass matrix [kg, kg m, kg m^2] in the coordinates of element_forces (6 per body; a link's
+  // only coordinate is its rotation, slot 3 + axis, its other rows and columns zero), row-major.
+  std::vector<double> mass_matrix() const {
+    const int n = 6 * static_cast<int>(bodies_.size());
+    std::vector<double> M(static_cast<size_t>(n) * n, 0.0), u(n), w(n);
+    for (int i = 0; i < n; ++i) {
+      std::fill(u.begin(), u.end(), 0.0);
+      u[i] = 1.0;
+      place_links(u.data());
+      for (int j = 0; j <= i; ++j) {
+        std::fill(w.begin(), w.end(), 0.0);
+        w[j] = 1.0;
+        place_links(w.data());
+        double m = 0.0;  // sum_b (B_b e_i)^T M_b (B_b e_j)
+        for (size_t b = 0; b < bodies_.size(); ++b) {
+          const double* p = u.data() + 6 * b;
+          const double* q = w.data() + 6 * b;
+          const Body& body = bodies_[b];
+          m += body.mass * (p[0] * q[0] + p[1] * q[1] + p[2] * q[2]);
+          for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) m += p[3 + r] * body.inertia[3 * r + c] * q[3 + c];
+        }
+        M[static_cast<size_t>(i) * n + j] = M[static_cast<size_t>(j) * n + i] = m;
+      }
+    }
+    return M;
+  }
+
+  // Generalised gravity forces [N, N m] in the coordinates of element_forces (gravity g [m/s^2] down).
+  std::vector<double> gravity_forces(double g) const {
+    std::vector<double> Q(6 * bodies_.size(), 0.0);
+    for (size_t b = 0; b < bodies_.size(); ++b) Q[6 * b + 2] = -bodies_[b].mass * g;
+    reduce_links(Q.data());
+    return Q;
+  }
   double centred_rolling_radius() const { return r0_.empty() ? 0.0 : r0_[0]; }
 
   std::vector<double> wheelset_positions() const override {
@@ -165,14 +219,18 @@ class Assembler : public Model, public TrackDriven {
   }
 
   // Generalised forces [N, N m] of the elements on every body's six coordinates at positions and
-  // rates pos, vel (6 per body) with the internal states e; the series elements act as their dampers
-  // alone (the rest state of a spring in series with a damper: no static stiffness). For the static
-  // equilibrium and the rest modes (railhopf vehicle check).
-  std::vector<double> element_forces(const std::vector<double>& pos, const std::vector<double>& vel) const {
+  // rates pos, vel (6 per body; a link's rotation relative to its parent in slot 3 + axis, its other
+  // slots unused) with the internal states e; the series elements act as their dampers alone (the
+  // rest state of a spring in series with a damper: no static stiffness). For the static equilibrium
+  // and the rest modes (railhopf vehicle check).
+  std::vector<double> element_forces(std::vector<double> pos, std::vector<double> vel) const {
     const size_t n = 6 * bodies_.size();
     if (pos.size() != n || vel.size() != n) throw std::invalid_argument("needs 6 positions and rates per body");
     std::vector<double> Q(n, 0.0);
+    place_links(pos.data());
+    place_links(vel.data());
     accumulate(pos.data(), vel.data(), nullptr, Q.data(), nullptr);
+    reduce_links(Q.data());
     return Q;
   }
 
@@ -206,6 +264,69 @@ class Assembler : public Model, public TrackDriven {
     for (int i = 0; i < m; ++i)
       for (int j = 0; j < m; ++j) out[3 * idx[i] + idx[j]] = inv[i][j];
     return out;
+  }
+
+  void check_link(int ib) {
+    const Body& b = bodies_[ib];
+    if (b.parent >= ib || bodies_[b.parent].parent >= 0 || bodies_[b.parent].wheelset >= 0 || b.wheelset >= 0)
+      throw std::invalid_argument("link " + b.name + ": its parent must be a body (not a link or wheelset) before it");
+    if (b.axis < 0 || b.axis > 2) throw std::invalid_argument("link " + b.name + ": axis must be 0, 1 or 2");
+    for (int d = 0; d < 6; ++d)
+      if (b.free[d] != (d == 3 + b.axis)) throw std::invalid_argument("link " + b.name + ": one rotation, about its axis");
+    links_.push_back(ib);
+  }
+
+  // The link's six motions (or rates) from its parent's and its rotation beta (slot 3 + axis of q):
+  // q_L = J q_P + g beta (the header's comment). Links come after their parents.
+  void place_links(double* q) const {
+    for (int L : links_) {
+      const Body& b = bodies_[L];
+      const Body& P = bodies_[b.parent];
+      double* l = q + 6 * L;
+      const double* p = q + 6 * b.parent;
+      const double beta = l[3 + b.axis];
+      const Vec3 u = point(p, {b.cg[0] - P.cg[0], b.cg[1] - P.cg[1], b.cg[2] - P.cg[2]});
+      const Vec3 g = axis_cross(b.axis, {b.cg[0] - b.pivot[0], b.cg[1] - b.pivot[1], b.cg[2] - b.pivot[2]});
+      for (int i = 0; i < 3; ++i) l[i] = u[i] + g[i] * beta, l[3 + i] = p[3 + i];
+      l[3 + b.axis] += beta;
+    }
+  }
+  // The transpose: each link's forces Q_L (6) become its generalised force a . (M_L + (c_L - p) x F_L)
+  // in slot 3 + axis (the others zero), and J^T Q_L is added to its parent's.
+  void reduce_links(double* Q) const {
+    for (auto it = links_.rbegin(); it != links_.rend(); ++it) {
+      const Body& b = bodies_[*it];
+      const Body& P = bodies_[b.parent];
+      double* l = Q + 6 * *it;
+      double* p = Q + 6 * b.parent;
+      const Vec3 F{l[0], l[1], l[2]};
+      const Vec3 g = axis_cross(b.axis, {b.cg[0] - b.pivot[0], b.cg[1] - b.pivot[1], b.cg[2] - b.pivot[2]});
+      const double beta_force = g[0] * F[0] + g[1] * F[1] + g[2] * F[2] + l[3 + b.axis];
+      apply(p, {b.cg[0] - P.cg[0], b.cg[1] - P.cg[1], b.cg[2] - P.cg[2]}, F, 1.0);
+      for (int i = 0; i < 3; ++i) p[3 + i] += l[3 + i];
+      for (int i = 0; i < 6; ++i) l[i] = 0.0;
+      l[3 + b.axis] = beta_force;
+    }
+  }
+  // The unit axis a (0 x, 1 y, 2 z) cross r.
+  static Vec3 axis_cross(int axis, const Vec3& r) {
+    if (axis == 0) return {0.0, -r[2], r[1]};
+    if (axis == 1) return {r[2], 0.0, -r[0]};
+    return {-r[1], r[0], 0.0};
+  }
+  // The inverse of the mass matrix of the free coordinates (with links: coupled).
+  void invert_mass() {
+    const std::vector<double> M = mass_matrix();
+    const int n = 6 * static_cast<int>(bodies_.size());
+    Eigen::MatrixXd A(n_coords_, n_coords_);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        if (coord_[i] >= 0 && coord_[j] >= 0) A(coord_[i], coord_[j]) = M[static_cast<size_t>(i) * n + j];
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
+      throw std::invalid_argument("the mass matrix of the free coordinates is not positive definite");
+    const Eigen::MatrixXd inv = ldlt.solve(Eigen::MatrixXd::Identity(n_coords_, n_coords_));
+    mass_inverse_.assign(inv.data(), inv.data() + inv.size());  // symmetric: column-major = row-major
   }
 
   // Displacement (or velocity) of the point r of a body with coordinates p (x y z roll pitch yaw).
@@ -270,6 +391,8 @@ class Assembler : public Model, public TrackDriven {
       vel[i] = c >= 0 ? v[c] : 0.0;
       Q[i] = 0.0;
     }
+    place_links(pos);
+    place_links(vel);
     const double* spin = x + 2 * n_coords_ + n_internal_;
     double* dspin = dx + 2 * n_coords_ + n_internal_;
     for (size_t n = 0; n < wheelsets_.size(); ++n) {
@@ -306,6 +429,19 @@ class Assembler : public Model, public TrackDriven {
     for (int i = 0; i < n_internal_; ++i) de[i] = 0.0;
     accumulate(pos, vel, x + 2 * n_coords_, Q, de);
     for (int i = 0; i < n_coords_; ++i) dx[i] = v[i];
+    if (!links_.empty()) {  // the coupled mass matrix: dv = M^-1 f, f the generalised forces
+      reduce_links(Q);
+      double f[6 * kMaxBodies];
+      for (int i = 0; i < 6 * nb; ++i)
+        if (coord_[i] >= 0) f[coord_[i]] = Q[i];
+      for (int i = 0; i < n_coords_; ++i) {
+        const double* row = mass_inverse_.data() + static_cast<size_t>(i) * n_coords_;
+        double a = 0.0;
+        for (int j = 0; j < n_coords_; ++j) a += row[j] * f[j];
+        dx[n_coords_ + i] = a;
+      }
+      return;
+    }
     for (int ib = 0; ib < nb; ++ib) {
       const Body& b = bodies_[ib];
       const double* q = Q + 6 * ib;
@@ -332,6 +468,8 @@ class Assembler : public Model, public TrackDriven {
   std::vector<int> coord_;  // 6 per body
   std::vector<std::array<double, 9>> rotation_inverse_;
   std::vector<double> r0_;
+  std::vector<int> links_;             // indices of the link bodies, in order
+  std::vector<double> mass_inverse_;   // with links: inverse mass matrix of the free coordinates, row-major
   int n_coords_ = 0, n_internal_ = 0;
   Spin spin_ = Spin::held;
 };
