@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,7 +70,7 @@ void register_vehicle(py::module_& m) {
   cls.attr("takes_track") = true;
   cls.def(py::init([](const py::list& bodies, const py::list& wheelsets, const py::list& elements,
                        const py::dict& wheel_rail, std::vector<std::shared_ptr<railhopf::contact::ContactSource>> src,
-                       const py::list& accelerations) {
+                       const py::list& accelerations, double bogie_mass) {
              std::vector<railhopf::vehicle::AccelerationOutput> acc;
              for (const auto& h : accelerations) {
                const auto d = h.cast<py::dict>();
@@ -102,14 +103,18 @@ void register_vehicle(py::module_& m) {
              wr.gyroscopic = wheel_rail["gyroscopic"].cast<bool>();
              std::vector<std::shared_ptr<const railhopf::contact::ContactSource>> sources(src.begin(), src.end());
              try {
-               return std::make_shared<Assembler>(std::move(b), std::move(w), std::move(e), wr, std::move(sources),
-                                                  std::move(acc));
+               auto model = std::make_shared<Assembler>(std::move(b), std::move(w), std::move(e), wr,
+                                                        std::move(sources), std::move(acc));
+               model->bogie_mass = bogie_mass;
+               return model;
              } catch (const std::invalid_argument& ex) {
                throw railhopf::ModelDomainError(std::string("vehicle: ") + ex.what());
              }
            }),
            py::arg("bodies"), py::arg("wheelsets"), py::arg("elements"), py::arg("wheel_rail"), py::arg("sources"),
-           py::arg("accelerations") = py::list())
+           py::arg("accelerations") = py::list(), py::arg("bogie_mass") = std::numeric_limits<double>::quiet_NaN())
+      .def_readonly("bogie_mass", &Assembler::bogie_mass,
+                    "Mass of one bogie, its frame, links and wheelsets [kg] (EN 14363's m_b; NaN: no frame).")
       .def_property_readonly("n_coordinates", &Assembler::n_coordinates)
       .def_property_readonly("n_internal", &Assembler::n_internal)
       .def_property_readonly("r0", &Assembler::centred_rolling_radius, "Centred rolling radius of the first wheelset [m].")

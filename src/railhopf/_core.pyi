@@ -369,8 +369,13 @@ class Vehicle(Model):
     A multibody vehicle assembled from a description (docs/vehicles.md).
     """
     takes_track: typing.ClassVar[bool]
-    def __init__(self, bodies: Sequence[dict[str, object]], wheelsets: Sequence[dict[str, object]], elements: Sequence[dict[str, object]], wheel_rail: dict[str, object], sources: Sequence[contact.ContactSource], accelerations: Sequence[dict[str, object]] = ...) -> None:
+    def __init__(self, bodies: Sequence[dict[str, object]], wheelsets: Sequence[dict[str, object]], elements: Sequence[dict[str, object]], wheel_rail: dict[str, object], sources: Sequence[contact.ContactSource], accelerations: Sequence[dict[str, object]] = ..., bogie_mass: float = ...) -> None:
         ...
+    @property
+    def bogie_mass(self) -> float:
+        """
+        Mass of one bogie, its frame, links and wheelsets [kg] (EN 14363's m_b; NaN: no frame).
+        """
     @property
     def n_coordinates(self) -> int:
         ...
@@ -384,7 +389,15 @@ class Vehicle(Model):
         """
     def element_forces(self, positions: Sequence[float], rates: Sequence[float]) -> NDArray[np.float64]:
         """
-        Generalised forces [N, N m] of the elements on every body's x y z roll pitch yaw at the given positions and rates (6 per body); series elements act as their dampers alone.
+        Generalised forces [N, N m] of the elements on every body's x y z roll pitch yaw at the given positions and rates (6 per body; a link's rotation relative to its parent in slot 3 + axis); series elements act as their dampers alone.
+        """
+    def mass_matrix(self) -> NDArray[np.float64]:
+        """
+        The mass matrix [kg, kg m, kg m^2] in the coordinates of element_forces (6 per body; a link's rotation in slot 3 + axis, its other rows and columns zero).
+        """
+    def gravity_forces(self, g: float) -> NDArray[np.float64]:
+        """
+        Generalised gravity forces [N, N m] in the coordinates of element_forces.
         """
     def set_track(self, track: TrackInput | None) -> None:
         """

@@ -521,6 +521,20 @@ def _point(d: Description, values: Mapping[str, float], body: str, point: str) -
     return [values[f"{body}.{point}.{axis}"] for axis in "xyz"]
 
 
+def bogie_mass(d: Description, values: Mapping[str, float]) -> float:
+    """Mass of the first bogie [kg]: the first body with role "frame", its links and the wheelsets an element
+    joins to them (EN 14363's m_b); NaN without a frame."""
+    frame = next((b.name for b in d.bodies if b.role == "frame"), None)
+    if frame is None:
+        return math.nan
+    bogie = {frame} | {b.name for b in d.bodies if b.parent == frame}
+    for e in d.elements:
+        ends = {e.a.partition(".")[0], e.b.partition(".")[0]}
+        if ends & bogie:
+            bogie |= {n for n in ends if n != TRACK and d.body(n).wheelset}
+    return sum(values[f"{n}.mass"] for n in bogie)
+
+
 def _kernel_bodies(d: Description, values: Mapping[str, float]) -> list[dict]:
     index = {b.name: i for i, b in enumerate(d.bodies)}
     out = []
@@ -616,7 +630,7 @@ class VehiclePlugin(ModelPlugin):
         wheel_rail["gyroscopic"] = d.gyroscopic
         try:
             return _core.Vehicle(_kernel_bodies(d, values), wheelsets, _kernel_elements(d, values), wheel_rail, sources,
-                                 acceleration_outputs(d))
+                                 acceleration_outputs(d), bogie_mass(d, values))
         except _core.ModelDomainError as exc:
             raise InputError(f"{d.name}: {exc}") from None
 
@@ -632,7 +646,7 @@ class VehiclePlugin(ModelPlugin):
         wheel_rail = {"G": 1.0, "mu": 1.0, "creep": 0.0, "spin": 0.0, "gyroscopic": False}
         try:
             return _core.Vehicle(_kernel_bodies(d, values), wheelsets, _kernel_elements(d, values), wheel_rail, [],
-                                 acceleration_outputs(d))
+                                 acceleration_outputs(d), bogie_mass(d, values))
         except _core.ModelDomainError as exc:
             raise InputError(f"{d.name}: {exc}") from None
 

@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -130,6 +131,9 @@ class Assembler : public Model, public TrackDriven {
       r0_.push_back(centred_radius(*sources_[w.source]));
     }
   }
+
+  // Mass of one bogie (its frame, links and wheelsets) [kg], for EN 14363's frame instability limit; NaN: none.
+  double bogie_mass = std::numeric_limits<double>::quiet_NaN();
 
   int n_states() const override { return 2 * n_coords_ + n_internal_ + static_cast<int>(wheelsets_.size()); }
   int n_coordinates() const { return n_coords_; }
