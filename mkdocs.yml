@@ -52,6 +52,7 @@ nav:
       - rigid-bogie: models/rigid-bogie.md
       - cooperrider: models/cooperrider.md
       - car17: models/car17.md
+      - car50: models/car50.md
       - wheelset: models/wheelset.md
   - Python API:
       - Overview: api.md

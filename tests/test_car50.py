@@ -51,3 +51,30 @@ def test_car50_critical_speed_is_car17s_with_the_arms_lumped_into_the_frames(pse
     car17 = critical_speed(Problem.of(f"car17-{pset}"), opts).critical_speed_m_s
     assert car50 == pytest.approx(lumped, rel=5e-3)
     assert car50 < car17 * 0.99
+
+
+@pytest.mark.parametrize("pset", ["vehicle1", "vehicle2"])
+def test_car50_rests_on_its_wheels_and_its_arm_swings_at_the_closed_form(pset):
+    """Static wheel loads = the weight share (to 1e-9); an arm alone on its node and primary spring, both at
+    its axle box L from the pivot: w^2 = (k_node + k_pz) L^2 / (I_zby + M_zb L^2)."""
+    import math
+
+    from railhopf.analysis.vehicle_check import vehicle_check
+
+    p = Problem.of(f"car50-{pset}")
+    r = vehicle_check(p)
+    assert r.status == "ok"
+    assert r.weight_share_n == pytest.approx(r.total_mass_kg * 9.81 / 8, rel=1e-9)
+    assert abs(r.wheel_loads_n - r.weight_share_n).max() < 1e-9 * r.weight_share_n
+    v, d = p.values, p.plugin.vehicle
+    arm = d.body("arm1l")
+    L = arm.points["box"][0] - d.body("frame1").points[arm.pivot][0]
+    closed = math.sqrt((v["axle_box.kz"] + v["primary.kz"]) * L**2 / (v["arm1l.Iyy"] + v["arm1l.mass"] * L**2)) / (2 * math.pi)
+    assert r.body_modes["arm1l"][0].frequency_hz == pytest.approx(closed, rel=1e-6)
+
+
+def test_a_description_declares_its_bogie_mass_as_the_hand_written_car17():
+    """EN 14363's m_b: frame and two wheelsets (car17's Mb + 2 Mw), with car50's arms on the frame."""
+    assert Problem.of("car17-vehicle1").core().bogie_mass == pytest.approx(Problem.of("car17", "vehicle1").core().bogie_mass,
+                                                                            rel=1e-15)
+    assert Problem.of("car50-vehicle1").core().bogie_mass == pytest.approx(3120.0 + 4 * 48.2 + 2 * 1751.8, rel=1e-15)
