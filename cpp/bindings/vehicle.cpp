@@ -85,6 +85,14 @@ void register_vehicle(py::module_& m) {
                  ws.law.f = {d["f11"].cast<double>(), d["f12"].cast<double>(), d["f22"].cast<double>(),
                              d["f33"].cast<double>()};
                }
+               if (d.contains("static_load")) {  // z and roll free: its wheels' normal contact
+                 const auto Q0 = d["static_load"].cast<std::vector<double>>();
+                 if (Q0.size() != 2) throw py::value_error("static_load needs the left and right wheel loads");
+                 ws.load.static_load[0] = Q0[0], ws.load.static_load[1] = Q0[1];
+                 ws.load.E = d["E"].cast<double>(), ws.load.nu = d["nu"].cast<double>();
+                 ws.load.static_approach = d["static_approach"].cast<double>();
+                 ws.load.load_limit = d["load_limit"].cast<double>();
+               }
                w.push_back(ws);
              }
              std::vector<railhopf::vehicle::Element> e;
@@ -95,6 +103,14 @@ void register_vehicle(py::module_& m) {
              wr.creep = railhopf::creep::law_of(wheel_rail["creep"].cast<double>());
              wr.spin = wheel_rail["spin"].cast<double>();
              wr.gyroscopic = wheel_rail["gyroscopic"].cast<bool>();
+             if (wheel_rail.contains("track")) {  // the moving track's vertical column under each wheel
+               const auto t = wheel_rail["track"].cast<py::dict>();
+               wr.moving_track = true;
+               wr.track.rail_mass = t["mr"].cast<double>(), wr.track.sleeper_mass = t["ms"].cast<double>();
+               wr.track.pad_stiffness = t["kpad"].cast<double>(), wr.track.pad_damping = t["cpad"].cast<double>();
+               wr.track.ballast_stiffness = t["kbal"].cast<double>();
+               wr.track.ballast_damping = t["cbal"].cast<double>();
+             }
              std::vector<std::shared_ptr<const railhopf::contact::ContactSource>> sources(src.begin(), src.end());
              try {
                return std::make_shared<Assembler>(std::move(b), std::move(w), std::move(e), wr, std::move(sources),
@@ -107,6 +123,10 @@ void register_vehicle(py::module_& m) {
            py::arg("accelerations") = py::list())
       .def_property_readonly("n_coordinates", &Assembler::n_coordinates)
       .def_property_readonly("n_internal", &Assembler::n_internal)
+      .def("static_approaches", &Assembler::static_approaches, py::arg("wheelset"),
+           "Penetrations [m] of the left and right wheel of a wheelset at their static loads (0, 0: z and roll held).")
+      .def("carries_load", &Assembler::carries_load, py::arg("wheelset"),
+           "Whether the wheelset's z and roll are free (its wheels on their normal contact).")
       .def_property_readonly("r0", &Assembler::centred_rolling_radius, "Centred rolling radius of the first wheelset [m].")
       .def(
           "element_forces",

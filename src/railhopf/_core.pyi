@@ -377,6 +377,14 @@ class Vehicle(Model):
     @property
     def n_internal(self) -> int:
         ...
+    def static_approaches(self, wheelset: int) -> tuple[float, float]:
+        """
+        Penetrations [m] of the left and right wheel of a wheelset at their static loads (0, 0: z and roll held).
+        """
+    def carries_load(self, wheelset: int) -> bool:
+        """
+        Whether the wheelset's z and roll are free (its wheels on their normal contact).
+        """
     @property
     def r0(self) -> float:
         """

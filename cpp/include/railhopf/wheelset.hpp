@@ -17,6 +17,7 @@
 
 #include "railhopf/contact/source.hpp"
 #include "railhopf/creep/laws.hpp"
+#include "railhopf/normal_contact.hpp"
 #include "railhopf/track.hpp"
 
 namespace railhopf {
@@ -61,6 +62,14 @@ inline double centred_radius(const contact::ContactSource& src) {
   return 0.5 * (c.left.radius + c.right.radius);
 }
 
+// The normal loads of a wheelset whose vertical and roll motion is free (railhopf/vehicle/wheel_load.hpp):
+// each wheel's normal force [N] from its penetration, and the wheelset's roll rate relative to the
+// rails [rad/s] (the state's, not the contact geometry's).
+struct WheelLoads {
+  double N[2] = {0.0, 0.0};  // left, right
+  double roll_rate = 0.0;
+};
+
 // The creep patch of a wheel's contact (its ellipse, load and Kalker coefficients).
 inline creep::Patch patch(const contact::WheelContact& w, double G, double mu) {
   return {w.a, w.b, w.normal_force, mu, G, w.c11, w.c22, w.c23, w.c33};
@@ -80,9 +89,14 @@ inline creep::Patch patch(const contact::WheelContact& w, double G, double mu) {
 // are then absolute (the track's cross level c added), and the resultant lateral force is turned
 // from the rolled track plane to the level frame: Fy - (Q_l + Q_r) sin c (the wheel forces Y, Q
 // stay in the track plane). Without rail the equations are the ideal track's, unchanged.
+//
+// loads (optional): the wheels' normal forces from their penetrations and the relative roll rate;
+// each patch is carried to its load (contact::scale_patch: semi-axes as N^(1/3)) and a wheel without
+// load (lifted off) has no creep forces.
 inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double r0, double V, double y, double vy,
                                       double psi, double vpsi, double G, double mu, creep::Law law,
-                                      Spin mode = Spin::held, double spin = 0.0, const RailInput* rail = nullptr) {
+                                      Spin mode = Spin::held, double spin = 0.0, const RailInput* rail = nullptr,
+                                      const WheelLoads* loads = nullptr) {
   const double h = 1e-6;  // roll derivative by central differences of the (C2) source
   contact::ContactState c;
   double roll, vroll;
@@ -105,6 +119,7 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
                      : 0.0;
     vy -= rail->va;  // creepages: velocity relative to the rails
   }
+  if (loads) vroll = loads->roll_rate;
   const double cpsi = std::cos(psi), spsi = std::sin(psi);
   WheelsetForces out;
   out.roll = rail ? roll + rail->c : roll;
@@ -116,6 +131,7 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
     // semi-axis interpolated below zero there is taken as zero (no creep coefficient).
     w[side].a = std::max(w[side].a, 0.0);
     w[side].b = std::max(w[side].b, 0.0);
+    if (loads) contact::scale_patch(w[side], loads->N[side]);
     coefficients[side] = w[side].creep_coefficients(G);
   }
   // Creep forces in each contact plane at rotation speed Omega [rad/s] (Gao, Li & True eq. 2 creepages:
@@ -134,7 +150,8 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
       const double xi_sp = (vpsi * ct - s * Omega * st) / V;
       const creep::Forces lin = creep::kalker_linear(coefficients[side], xi_x, xi_y, xi_sp);
       xi[side][0] = xi_x, xi[side][1] = xi_y;
-      if (law == creep::Law::she) f[side] = creep::shen_hedrick_elkins(lin, mu, w[side].normal_force);
+      if (loads && !(loads->N[side] > 0.0)) f[side] = creep::Forces{0.0, 0.0, 0.0};  // lifted off
+      else if (law == creep::Law::she) f[side] = creep::shen_hedrick_elkins(lin, mu, w[side].normal_force);
       else if (law == creep::Law::linear) f[side] = lin;
       else f[side] = creep::forces(law, patch(w[side], G, mu), xi_x, xi_y, xi_sp, creep::LawOptions{false, {}, {}, V});
       if (mode == Spin::quasi_static) {

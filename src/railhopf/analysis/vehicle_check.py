@@ -16,7 +16,7 @@ import numpy as np
 import scipy.linalg
 
 from railhopf.errors import InputError
-from railhopf.models.vehicle import DOFS, VehiclePlugin
+from railhopf.models.vehicle import DOFS, VehiclePlugin, static_equilibrium
 from railhopf.problem import Problem
 
 __all__ = ["VehicleCheckOptions", "VehicleCheck", "RestMode", "vehicle_check"]
@@ -63,6 +63,8 @@ class VehicleCheck:
     modes: tuple[RestMode, ...]
     body_modes: dict[str, tuple[RestMode, ...]] = field(default_factory=dict)
     status: str = "ok"
+    #: per wheelset (left, right) the wheels' static penetrations [m] when its z and roll are free (0: held)
+    penetrations_m: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 def _mass_matrix(plugin: VehiclePlugin, values: dict[str, float], body: str) -> np.ndarray:
@@ -71,17 +73,6 @@ def _mass_matrix(plugin: VehiclePlugin, values: dict[str, float], body: str) -> 
     M[:3, :3] = np.eye(3) * v["mass"]
     M[3:, 3:] = [[v["Ixx"], v["Ixy"], v["Ixz"]], [v["Ixy"], v["Iyy"], v["Iyz"]], [v["Ixz"], v["Iyz"], v["Izz"]]]
     return M
-
-
-def _stiffness(core, n: int, columns: list[int], h: float) -> np.ndarray:
-    """-dQ/dq of the element forces Q (6 per body) at rest, for the coordinates ``columns``."""
-    K = np.zeros((6 * n, len(columns)))
-    zero = np.zeros(6 * n)
-    for j, c in enumerate(columns):
-        e = zero.copy()
-        e[c] = h
-        K[:, j] = -(core.element_forces(zero + e, zero) - core.element_forces(zero - e, zero)) / (2 * h)
-    return K
 
 
 def _modes(K: np.ndarray, M: np.ndarray, labels: list[str], count: int) -> tuple[RestMode, ...]:
@@ -101,38 +92,18 @@ def vehicle_check(problem: Problem, opts: VehicleCheckOptions = VehicleCheckOpti
     if not isinstance(plugin, VehiclePlugin):
         raise InputError(f"model '{plugin.name}' is not a vehicle description (a *.toml file or one in data/vehicles)")
     d, values, core = plugin.vehicle, problem.values, problem.core()
-    n = len(d.bodies)
     suspended = [i for i, b in enumerate(d.bodies) if not b.wheelset]
-    columns = [6 * i + k for i in suspended for k in range(6)]
     labels = [f"{d.bodies[i].name} {_MOTION[dof]}" for i in suspended for dof in DOFS]
-    K_all = _stiffness(core, n, columns, opts.step_m)
-    K = K_all[columns]
+    rest = static_equilibrium(core, d, values, opts.step_m)
+    K, columns, gravity, held, Q = rest.K, rest.columns, rest.gravity, rest.held, rest.Q
     M = scipy.linalg.block_diag(*[_mass_matrix(plugin, values, d.bodies[i].name) for i in suspended])
     masses = {b.name: values[f"{b.name}.mass"] for b in d.bodies}
-    gravity = np.zeros(6 * n)
-    for i, b in enumerate(d.bodies):
-        gravity[6 * i + 2] = -masses[b.name] * d.gravity
-    # Coordinates no element holds (a zero row of the stiffness) carry no static load: their weight is left out.
-    held = np.abs(K).max(axis=1) > 0
     unsupported = [labels[j] for j in range(len(columns)) if not held[j]]
-    for j in np.flatnonzero(~held):
-        gravity[columns[j]] = 0.0
-    # Static equilibrium: element forces + gravity = 0 on the suspended bodies, refined on the forces themselves.
-    u = np.zeros(6 * n)
-    for _ in range(3):
-        residual = core.element_forces(u, np.zeros(6 * n))[columns] + gravity[columns]
-        u[columns] += np.linalg.lstsq(K, residual, rcond=1e-12)[0]
-    Q = core.element_forces(u, np.zeros(6 * n))
-    loads = []
-    for i, b in enumerate(d.bodies):
-        if b.wheelset:  # the rails hold the wheelset's weight and the elements' load; the roll moment splits it
-            Rz = masses[b.name] * d.gravity - Q[6 * i + 2]
-            Mx = Q[6 * i + 3]
-            loads.append((0.5 * (Rz - Mx / b.half_gauge), 0.5 * (Rz + Mx / b.half_gauge)))
     total = sum(masses.values())
     weight = -float(gravity[2::6].sum())  # of the bodies whose bounce is held by elements, and the wheelsets
-    wheel_loads = np.array(loads)
+    wheel_loads = rest.wheel_loads_n
     reference = float(Q[2::6].sum())  # the net upward force of the elements: what the track frame holds
+    penetrations = np.array([core.static_approaches(k) for k in range(len(d.wheelsets))])
     body_modes = {}
     for k, i in enumerate(suspended):
         block = slice(6 * k, 6 * k + 6)
@@ -142,4 +113,5 @@ def vehicle_check(problem: Problem, opts: VehicleCheckOptions = VehicleCheckOpti
                         (weight - reference) / wheel_loads.size, reference,
                         _modes(K, M, labels, opts.modes), body_modes,
                         f"unsupported: {', '.join(unsupported)} (no element holds them; their weight is left out of "
-                        "the static loads)" if any(lab.endswith("bounce") for lab in unsupported) else "ok")
+                        "the static loads)" if any(lab.endswith("bounce") for lab in unsupported) else "ok",
+                        penetrations)

@@ -41,6 +41,8 @@ def check(description: str, overrides: tuple[str, ...], plot: str | None, as_jso
                    "total_mass_kg": result.total_mass_kg,
                    "wheel_loads_n": {w: {"left": float(q[0]), "right": float(q[1])}
                                      for w, q in zip(result.wheelsets, result.wheel_loads_n)},
+                   "penetrations_m": {w: {"left": float(d[0]), "right": float(d[1])}
+                                      for w, d in zip(result.wheelsets, result.penetrations_m) if d[0] > 0},
                    "status": result.status, "weight_share_n": result.weight_share_n, "reference_load_n": result.reference_load_n,
                    "rest_modes": [{"frequency_hz": m.frequency_hz, "shape": m.shape} for m in result.modes],
                    "body_modes": {b: [{"frequency_hz": m.frequency_hz, "shape": m.shape} for m in modes]
@@ -58,6 +60,9 @@ def check(description: str, overrides: tuple[str, ...], plot: str | None, as_jso
     summary.add_row("held by the track frame", f"{result.reference_load_n:.6g} N")
     for w, q in zip(result.wheelsets, result.wheel_loads_n):
         summary.add_row(f"static wheel loads {w}", f"left {q[0]:.6g} N, right {q[1]:.6g} N")
+    for w, d in zip(result.wheelsets, result.penetrations_m):
+        if d[0] > 0:
+            summary.add_row(f"static penetrations {w}", f"left {d[0] * 1e6:.4g} um, right {d[1] * 1e6:.4g} um")
     out.print(summary)
     modes = Table(title="rest modes, V = 0, wheelsets held")
     for col in ("f [Hz]", "shape"):

@@ -33,7 +33,7 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 __all__ = ["Description", "VehiclePlugin", "load_description", "description_plugin", "shipped_descriptions",
-           "DOFS", "TRACK"]
+           "static_equilibrium", "StaticEquilibrium", "DOFS", "TRACK"]
 
 #: The six coordinates of a body, in kernel order, and the prefixes of their state names.
 DOFS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -65,6 +65,18 @@ _LINEAR = (("lam", "1", "nonnegative", "equivalent conicity"), ("WA", "N", "nonn
            ("f12", "N m", "nonnegative", "lateral/spin creep coefficient"),
            ("f22", "N m^2", "nonnegative", "spin creep coefficient"),
            ("f33", "N", "nonnegative", "longitudinal creep coefficient"))
+#: Wheelsets with free z and roll: each wheel's normal contact (railhopf/vehicle/wheel_load.hpp).
+_NORMAL = (("E", "Pa", "positive", "Young's modulus of wheel and rail (Hertz's normal contact)", None),
+           ("nu", "1", "nonnegative", "Poisson ratio of wheel and rail", None),
+           ("load_limit", "1", "positive", "largest wheel load admitted by the normal-contact law, in static loads", None),
+           ("static_approach", "m", "nonnegative", "static approach q0 of N = N0 (d / q0)^(3/2) (0: Hertz's from the "
+            "contact table's patch)", 0.0))
+#: The moving track's vertical column under each wheel (``track_model = "moving"``, railhopf/moving_track.hpp).
+_TRACK = (("mr", "kg", "positive", "rail mass per wheel"), ("ms", "kg", "positive", "sleeper mass per wheel"),
+          ("kpad", "N/m", "positive", "vertical pad stiffness per wheel"),
+          ("cpad", "N s/m", "nonnegative", "vertical pad damping per wheel"),
+          ("kbal", "N/m", "positive", "vertical ballast stiffness per wheel"),
+          ("cbal", "N s/m", "nonnegative", "vertical ballast damping per wheel"))
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_-]*$")
 
 
@@ -116,6 +128,7 @@ class Description:
     gyroscopic: bool = True
     gravity: float = 9.81
     law: str = "contact"  #: wheel-rail forces: "contact" (a contact source per wheelset) or "linear" (a cone)
+    track_model: str = "rigid"  #: "rigid" or "moving" (under the wheelsets with free z and roll)
 
     def body(self, name: str) -> Body:
         return next(b for b in self.bodies if b.name == name)
@@ -124,12 +137,20 @@ class Description:
     def wheelsets(self) -> tuple[Body, ...]:
         return tuple(b for b in self.bodies if b.wheelset)
 
+    @property
+    def loaded(self) -> tuple[Body, ...]:
+        """The wheelsets whose z and roll are free: they carry their load on their wheels' normal contact."""
+        return tuple(b for b in self.wheelsets if "z" in b.free)
+
     def states(self) -> tuple[str, ...]:
         """State names: coordinates (``y_frame``, ``psi_w1``), their rates (``d`` + name), the series
         elements' internal states (``s_<element>``), the spins (``omega_<wheelset>``)."""
         coords = self.coordinates()
         internal = tuple(f"s_{e.name}" for e in self.elements if e.kind == "series")
-        return coords + tuple("d" + c for c in coords) + internal + tuple(f"omega_{w.name}" for w in self.wheelsets)
+        track = tuple(f"{q}_{w.name}{side}" for w in self.loaded for side in "LR" for q in ("zr", "dzr", "zs", "dzs")
+                      ) if self.track_model == "moving" else ()
+        return (coords + tuple("d" + c for c in coords) + internal + tuple(f"omega_{w.name}" for w in self.wheelsets)
+                + track)
 
     def coordinates(self) -> tuple[str, ...]:
         return tuple(f"{_PREFIX[d]}_{b.name}" for b in self.bodies for d in DOFS if d in b.free)
@@ -295,10 +316,9 @@ def _body(reader: _Reader, table: Mapping[str, Any], taken: set[str], wheelset: 
         if contact is not None and not isinstance(contact, str):
             raise reader.fail(where, "contact", f"must name a contact source, got {contact!r}")
         extra["contact"] = contact
-        for d in ("z", "roll"):
-            if d in free:
-                raise reader.fail(where, "free", f"a wheelset's '{d}' needs a normal contact model (not yet in the "
-                                  "kernel); hold it")
+        if ("z" in free) != ("roll" in free):
+            raise reader.fail(where, "free", f"a wheelset's 'z' and 'roll' are free together (on its wheels' normal "
+                              f"contact) or held together, got {free!r}")
     return Body(name, cg, tuple(d for d in DOFS if d in free), points, full, wheelset, **extra)
 
 
@@ -449,9 +469,36 @@ def load_description(path: str | Path) -> Description:
     if not isinstance(gyroscopic, bool):
         raise reader.fail(("wheel_rail",), "gyroscopic", f"must be true or false, got {gyroscopic!r}")
     gravity = float(reader.value(doc, (), "gravity", "m/s^2", 9.81))
+    track_model = _wheel_loads(reader, doc, wheel_rail, bodies, law)
     elements = _elements(reader, doc, {b.name: b for b in bodies}, taken)
     return Description(str(path), name, str(doc.get("description", "")), contact, tuple(bodies), elements,
-                       tuple(reader.parameters), dict(reader.values), dict(reader.sources), gyroscopic, gravity, law)
+                       tuple(reader.parameters), dict(reader.values), dict(reader.sources), gyroscopic, gravity, law,
+                       track_model)
+
+
+def _wheel_loads(reader: _Reader, doc: Mapping[str, Any], wheel_rail: Mapping[str, Any], bodies: list[Body],
+                 law: str) -> str:
+    """The normal contact of wheelsets with free z and roll (``[wheel_rail]`` E, nu, load_limit,
+    static_approach) and the track under them (``track_model``, ``[track]``); returns the track model."""
+    loaded = [b for b in bodies if b.wheelset and "z" in b.free]
+    track_model = doc.get("track_model", "rigid")
+    if track_model not in ("rigid", "moving"):
+        raise reader.fail((), "track_model", f"{track_model!r} must be 'rigid' or 'moving'")
+    if not loaded:
+        if track_model == "moving":
+            raise reader.fail((), "track_model", "'moving' needs wheelsets with free z and roll")
+        return track_model
+    if law != "contact":
+        raise reader.fail(("wheelset", loaded[0].name), "free", "free z and roll need contact sources (law = 'contact')")
+    for key, unit, constraint, meaning, default in _NORMAL:
+        reader.parameter(wheel_rail, ("wheel_rail",), key, key, unit, constraint, meaning, default)
+    if track_model == "moving":
+        track = doc.get("track")
+        if not isinstance(track, dict):
+            raise reader.fail((), "track_model", "'moving' needs a [track] table (mr, ms, kpad, cpad, kbal, cbal)")
+        for key, unit, constraint, meaning in _TRACK:
+            reader.parameter(track, ("track",), key, f"track.{key}", unit, constraint, f"moving track: {meaning}")
+    return track_model
 
 
 # --- the model -----------------------------------------------------------------------------------
@@ -476,14 +523,16 @@ def acceleration_outputs(d: Description) -> list[dict]:
     return out
 
 
-def _kernel_bodies(d: Description, values: Mapping[str, float]) -> list[dict]:
+def _kernel_bodies(d: Description, values: Mapping[str, float], hold_wheelsets: bool = False) -> list[dict]:
+    """The bodies for the kernel; ``hold_wheelsets``: every wheelset's z and roll held (the static loads)."""
     out = []
     wheelset = 0
     for b in d.bodies:
         v = {k: values.get(f"{b.name}.{k}", 0.0) for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
         inertia = [v["Ixx"], v["Ixy"], v["Ixz"], v["Ixy"], v["Iyy"], v["Iyz"], v["Ixz"], v["Iyz"], v["Izz"]]
         out.append({"name": b.name, "mass": values[f"{b.name}.mass"], "inertia": inertia, "cg": list(b.cg),
-                    "free": [dof in b.free for dof in DOFS], "wheelset": wheelset if b.wheelset else -1})
+                    "free": [dof in b.free and not (hold_wheelsets and b.wheelset and dof in ("z", "roll"))
+                             for dof in DOFS], "wheelset": wheelset if b.wheelset else -1})
         wheelset += b.wheelset
     return out
 
@@ -529,6 +578,7 @@ class VehiclePlugin(ModelPlugin):
         self.contact_coordinates, self.ramp_coordinate = ys, (ys[0] if ys else None)
         self.outputs = tuple(f"{q}{n}{s}_N" for n in range(1, len(d.wheelsets) + 1) for s in "LR" for q in ("Y", "Q", "Tg"))
         self.outputs += tuple(a["name"] for a in acceleration_outputs(d))
+        self.outputs += tuple(f"d{n}{s}_m" for n, w in enumerate(d.wheelsets, 1) if w in d.loaded for s in "LR")
 
     @property
     def degrees_of_freedom(self) -> int:
@@ -563,10 +613,19 @@ class VehiclePlugin(ModelPlugin):
                 specs.append(spec)
             wheelsets.append({"body": i, "source": next(j for j, s in enumerate(specs) if s is spec or s == spec)})
         sources = [contact_source(s, d.contact) for s in specs]
-        wheel_rail = {k: float(values[k]) for k in ("G", "mu", "creep", "spin")}
+        wheel_rail: dict[str, Any] = {k: float(values[k]) for k in ("G", "mu", "creep", "spin")}
         wheel_rail["gyroscopic"] = d.gyroscopic
+        elements = _kernel_elements(d, values)
         try:
-            return _core.Vehicle(_kernel_bodies(d, values), wheelsets, _kernel_elements(d, values), wheel_rail, sources,
+            if d.loaded:  # the static wheel loads of the vehicle on its held wheelsets, then on its wheels
+                held = _core.Vehicle(_kernel_bodies(d, values, True), wheelsets, elements, wheel_rail, sources)
+                loads = static_equilibrium(held, d, values).wheel_loads_n
+                for k, (w, b) in enumerate(zip(wheelsets, d.wheelsets)):
+                    if b in d.loaded:
+                        w.update(static_load=list(loads[k]), **{key: values[key] for key, *_ in _NORMAL})
+                if d.track_model == "moving":
+                    wheel_rail["track"] = {key: values[f"track.{key}"] for key, *_ in _TRACK}
+            return _core.Vehicle(_kernel_bodies(d, values), wheelsets, elements, wheel_rail, sources,
                                  acceleration_outputs(d))
         except _core.ModelDomainError as exc:
             raise InputError(f"{d.name}: {exc}") from None
@@ -586,6 +645,56 @@ class VehiclePlugin(ModelPlugin):
                                  acceleration_outputs(d))
         except _core.ModelDomainError as exc:
             raise InputError(f"{d.name}: {exc}") from None
+
+
+@dataclass(frozen=True)
+class StaticEquilibrium:
+    """The vehicle at rest on the ideal track under gravity with its wheelsets held: the elements' linear
+    stiffness ``K`` [N/m, N m/rad] on the suspended bodies' coordinates ``columns`` (6 per body), their
+    displacements ``u`` [m, rad] and element forces ``Q`` (6 per body), the weights ``gravity`` [N] (of the
+    bodies some element holds), ``held`` which columns an element holds, and ``wheel_loads_n`` per wheelset
+    (left, right) [N]: what the rails carry of its weight and of the elements' load."""
+
+    K: np.ndarray
+    columns: list[int]
+    u: np.ndarray
+    Q: np.ndarray
+    gravity: np.ndarray
+    held: np.ndarray
+    wheel_loads_n: np.ndarray
+
+
+def static_equilibrium(core: Any, d: Description, values: Mapping[str, float], step: float = 1e-6) -> StaticEquilibrium:
+    """The static equilibrium of :class:`StaticEquilibrium` from the kernel's element forces (their
+    stiffness by central differences of ``step`` [m, rad], refined on the forces themselves)."""
+    n = len(d.bodies)
+    columns = [6 * i + k for i, b in enumerate(d.bodies) if not b.wheelset for k in range(6)]
+    zero = np.zeros(6 * n)
+    K_all = np.zeros((6 * n, len(columns)))
+    for j, c in enumerate(columns):
+        e = zero.copy()
+        e[c] = step
+        K_all[:, j] = -(core.element_forces(e, zero) - core.element_forces(-e, zero)) / (2 * step)
+    K = K_all[columns]
+    masses = [values[f"{b.name}.mass"] for b in d.bodies]
+    gravity = np.zeros(6 * n)
+    gravity[2::6] = [-m * d.gravity for m in masses]
+    # Coordinates no element holds (a zero row of the stiffness) carry no static load: their weight is left out.
+    held = np.abs(K).max(axis=1) > 0 if len(columns) else np.zeros(0, bool)
+    for j in np.flatnonzero(~held):
+        gravity[columns[j]] = 0.0
+    u = np.zeros(6 * n)
+    for _ in range(3):
+        residual = core.element_forces(u, zero)[columns] + gravity[columns]
+        u[columns] += np.linalg.lstsq(K, residual, rcond=1e-12)[0]
+    Q = core.element_forces(u, zero)
+    loads = []
+    for i, b in enumerate(d.bodies):
+        if b.wheelset:  # the rails hold the wheelset's weight and the elements' load; the roll moment splits it
+            Rz = masses[i] * d.gravity - Q[6 * i + 2]
+            Mx = Q[6 * i + 3]
+            loads.append((0.5 * (Rz - Mx / b.half_gauge), 0.5 * (Rz + Mx / b.half_gauge)))
+    return StaticEquilibrium(K, columns, u, Q, gravity, held, np.array(loads))
 
 
 @functools.cache

@@ -11,11 +11,17 @@
 // the elements cancel; they therefore do not appear in the equations of motion (the small-angle
 // model has no geometric stiffness). The held coordinates stay zero, except a wheelset's roll,
 // which follows its contact geometry (the source's roll angle, as in cooperrider and car17).
+// A wheelset whose z and roll are free carries its load on its wheels instead
+// (railhopf/vehicle/wheel_load.hpp): each wheel's normal force from its penetration, gravity and the
+// static preloads as the constant static wheel loads; optionally each rail on a moving track
+// (railhopf/moving_track.hpp, its vertical column, states measured from its loaded rest).
 //
 // States: the free coordinates (body by body, in the order x y z roll pitch yaw), their rates, the
 // internal states of the series elements (elongation of the damper [m]; unused, relaxing to zero, when
 // the series stiffness is 0: the damper rigidly attached), then one spin state per
-// wheelset (deviation of its rotation speed from V / r0 [rad/s]; a state with spin = 2).
+// wheelset (deviation of its rotation speed from V / r0 [rad/s]; a state with spin = 2), then, on the
+// moving track, per wheelset with free z and roll the rail and sleeper of its left and right rail
+// (u_r du_r u_s du_s each [m, m/s]).
 #pragma once
 
 #include <array>
@@ -28,8 +34,10 @@
 
 #include "railhopf/contact/source.hpp"
 #include "railhopf/model.hpp"
+#include "railhopf/moving_track.hpp"
 #include "railhopf/track.hpp"
 #include "railhopf/vehicle/elements.hpp"
+#include "railhopf/vehicle/wheel_load.hpp"
 #include "railhopf/wheelset.hpp"
 
 namespace railhopf::vehicle {
@@ -48,6 +56,7 @@ struct Wheelset {
   int source = 0;       // index of its contact source (wheel-rail forces of railhopf/wheelset.hpp)
   bool linear = false;  // instead: the linear wheelset on a cone (linear_wheelset_forces)
   LinearWheelset law;   // its data
+  WheelLoadLaw load;    // z and roll free: its wheels' normal contact (static loads from the description)
 };
 
 struct WheelRail {
@@ -55,6 +64,8 @@ struct WheelRail {
   creep::Law creep = creep::Law::she;  // the creep law (railhopf/creep/laws.hpp)
   double spin = 0;              // 0, 1 or 2 (railhopf::Spin)
   bool gyroscopic = true;       // the wheelset's gyroscopic yaw moment -Iyy (V/r0) d(roll)/dt
+  bool moving_track = false;    // wheelsets with free z and roll: each rail on the moving track's column
+  TrackColumn track;            // its vertical column (per wheel)
 };
 
 // A derived acceleration output: the component `axis` (0 x, 1 y, 2 z) of the acceleration of the
@@ -104,16 +115,27 @@ class Assembler : public Model, public TrackDriven {
       }
       if (w.source < 0 || w.source >= static_cast<int>(sources_.size()) || !sources_[w.source])
         throw std::invalid_argument("a wheelset has no contact source");
-      if (b.free[2] || b.free[3])
-        throw std::invalid_argument("wheelset " + b.name + ": vertical and roll freedom need a normal contact model "
-                                    "(not yet in the kernel); hold z and roll");
       if (spin_ == Spin::dynamic && !(b.inertia[4] > 0.0))
         throw std::invalid_argument("spin = 2 (dynamic) needs a positive spin inertia Iyy of wheelset " + b.name);
       r0_.push_back(centred_radius(*sources_[w.source]));
     }
+    loaded_.resize(wheelsets_.size());
+    for (size_t n = 0; n < wheelsets_.size(); ++n) {
+      const Body& b = bodies_[wheelsets_[n].body];
+      if (!wheelsets_[n].linear && (b.free[2] || b.free[3])) setup_loaded(n);
+    }
   }
 
-  int n_states() const override { return 2 * n_coords_ + n_internal_ + static_cast<int>(wheelsets_.size()); }
+  // Penetrations d0 [m] of the left and right wheel of wheelset n at its static load (0: z and roll held).
+  std::array<double, 2> static_approaches(int n) const {
+    const Loaded& L = loaded_.at(n);
+    return {L.d0[0], L.d0[1]};
+  }
+  bool carries_load(int n) const { return loaded_.at(n).on; }
+
+  int n_states() const override {
+    return 2 * n_coords_ + n_internal_ + static_cast<int>(wheelsets_.size()) + n_track_;
+  }
   int n_coordinates() const { return n_coords_; }
   int n_internal() const { return n_internal_; }
   // Index of body b's coordinate d (0-5: x y z roll pitch yaw) in the state vector, -1 if held.
@@ -139,12 +161,16 @@ class Assembler : public Model, public TrackDriven {
       for (const char* side : {"L", "R"})
         for (const char* q : {"Y", "Q", "Tg"}) o.push_back(std::string(q) + std::to_string(n) + side + "_N");
     for (const AccelerationOutput& a : accelerations_) o.push_back(a.name);
+    for (size_t n = 0; n < wheelsets_.size(); ++n)  // the penetrations of the wheels that carry their load [m]
+      if (loaded_[n].on)
+        for (const char* side : {"L", "R"}) o.push_back("d" + std::to_string(n + 1) + side + "_m");
     return o;
   }
   void outputs(double t, const double* x, double V, double* out) const override {
     std::vector<double> dx(n_states());
     std::vector<WheelsetForces> w(wheelsets_.size());
-    evaluate(t, x, V, dx.data(), w.data());
+    std::vector<std::array<double, 2>> pen(wheelsets_.size());
+    evaluate(t, x, V, dx.data(), w.data(), pen.data());
     for (size_t n = 0; n < w.size(); ++n) {
       const WheelForces* wf[2] = {&w[n].left, &w[n].right};
       for (int side = 0; side < 2; ++side) {
@@ -162,6 +188,8 @@ class Assembler : public Model, public TrackDriven {
       }
       *acc++ = point(q, a.r)[a.axis];
     }
+    for (size_t n = 0; n < w.size(); ++n)
+      if (loaded_[n].on) *acc++ = pen[n][0], *acc++ = pen[n][1];
   }
 
   // Generalised forces [N, N m] of the elements on every body's six coordinates at positions and
@@ -177,6 +205,134 @@ class Assembler : public Model, public TrackDriven {
   }
 
  private:
+  // A wheelset that carries its load (wheel_load.hpp): its kinematic surface, per wheel (left, right)
+  // the static normal force N0 [N], penetration d0 [m] and compliance D [m/N^(2/3)] of a given
+  // static approach (0: Hertz's from the table at each y); the constant generalised forces of gravity
+  // and the preloads on its z [N] and roll [N m]; its first moving-track state (-1: rigid track).
+  struct Loaded {
+    bool on = false;
+    KinematicSurface surface;
+    double N0[2] = {0, 0}, d0[2] = {0, 0}, D[2] = {0, 0};
+    double Fz = 0, Mx = 0, half = 0;
+    int track = -1;
+  };
+
+  void setup_loaded(size_t n) {
+    const Wheelset& ws = wheelsets_[n];
+    const Body& b = bodies_[ws.body];
+    const WheelLoadLaw& law = ws.load;
+    if (!(b.free[2] && b.free[3])) throw std::invalid_argument("wheelset " + b.name + ": free z and roll together");
+    if (!(b.inertia[0] > 0.0)) throw std::invalid_argument("wheelset " + b.name + ": free roll needs Ixx > 0");
+    if (!(law.E > 0.0) || !(law.nu >= 0.0 && law.nu < 0.5) || !(law.load_limit > 1.0) || !(law.static_approach >= 0.0))
+      throw std::invalid_argument("wheelset " + b.name + ": normal contact needs E > 0, 0 <= nu < 0.5, load_limit > 1 "
+                                  "and static_approach >= 0, got E = " + number_text(law.E) + " Pa, nu = " +
+                                  number_text(law.nu) + ", load_limit = " + number_text(law.load_limit) +
+                                  ", static_approach = " + number_text(law.static_approach) + " m");
+    Loaded& L = loaded_[n];
+    const contact::ContactSource& src = *sources_[ws.source];
+    L.surface = KinematicSurface(src);
+    const contact::ContactState c = src.at(0.0);
+    const contact::WheelContact* wc[2] = {&c.left, &c.right};
+    for (int side = 0; side < 2; ++side) {
+      const double Q0 = law.static_load[side];
+      if (!(Q0 > 0.0))
+        throw std::invalid_argument("wheelset " + b.name + ": static wheel load " + number_text(Q0) + " N must be positive");
+      L.N0[side] = Q0 / std::cos(wc[side]->angle);
+      if (law.static_approach > 0.0) {
+        L.d0[side] = law.static_approach;
+        L.D[side] = law.static_approach / std::pow(L.N0[side], 2.0 / 3.0);
+      } else {
+        L.d0[side] = hertz_compliance(*wc[side], law.E, law.nu) * std::pow(L.N0[side], 2.0 / 3.0);
+      }
+      const double s = side == 0 ? 1.0 : -1.0;
+      const double Ny = -s * L.N0[side] * std::sin(wc[side]->angle);
+      L.Fz += Q0;
+      L.Mx += wc[side]->position * Q0 + wc[side]->radius * Ny;
+    }
+    L.half = 0.5 * (c.left.position - c.right.position);
+    if (wr_.moving_track) {
+      wr_.track.check("vertical");
+      L.track = 2 * n_coords_ + n_internal_ + static_cast<int>(wheelsets_.size()) + n_track_;
+      n_track_ += 8;
+    }
+    L.on = true;
+  }
+
+  // The wheel-rail forces of the loaded wheelset n (header) under the track input r: into its
+  // generalised forces q (6), its moving track's rates into dx; c the wheelset forces, pen (optional) the penetrations [m].
+  void loaded_forces(size_t n, double V, const double* x, const RailInput& r, const double* p,
+                     const double* w, double* q, double spin, double* dx, WheelsetForces& c, double* pen) const {
+    const Wheelset& ws = wheelsets_[n];
+    const Body& b = bodies_[ws.body];
+    const Loaded& L = loaded_[n];
+    const contact::ContactSource& src = *sources_[ws.source];
+    // The rails' heights and rates [m, m/s]: the level and cross level, or the moving track's rails.
+    double h[2], vh[2], f[2], vf[2];
+    const double sc = std::sin(r.c), vsc = std::cos(r.c) * r.vc;
+    for (int side = 0; side < 2; ++side) {
+      const double s = side == 0 ? 1.0 : -1.0;
+      f[side] = r.z + s * L.half * sc, vf[side] = r.vz + s * L.half * vsc;
+      h[side] = L.track >= 0 ? x[L.track + 4 * side] : f[side];
+      vh[side] = L.track >= 0 ? x[L.track + 4 * side + 1] : vf[side];
+    }
+    RailInput rail = r;
+    rail.c = (h[0] - h[1]) / (2.0 * L.half), rail.vc = (vh[0] - vh[1]) / (2.0 * L.half);
+    const double z_rail = 0.5 * (h[0] + h[1]);
+    const double yw[2] = {p[1] - r.a - 0.5 * r.g, p[1] - r.a + 0.5 * r.g};
+    WheelLoads loads;
+    loads.roll_rate = w[3] - rail.vc;
+    contact::WheelContact wheel[2];
+    try {
+      for (int side = 0; side < 2; ++side) {
+        const double s = side == 0 ? 1.0 : -1.0;
+        const contact::ContactState cs = src.at(yw[side]);
+        const contact::WheelContact& wc = wheel[side] = side == 0 ? cs.left : cs.right;
+        double z0, dz0, phi0, dphi0;
+        L.surface.eval(yw[side], z0, dz0, phi0, dphi0);
+        if (L.surface.has_roll()) phi0 = cs.roll;  // the source's own roll
+        const double dz = p[2] - z_rail - z0, dphi = p[3] - rail.c - phi0;
+        const double st = std::sin(wc.angle), ct = std::cos(wc.angle);
+        const double d = L.d0[side] + s * st * wc.radius * dphi - ct * (dz + wc.position * dphi);
+        if (pen) pen[side] = d;
+        double N = 0.0;
+        if (d > 0.0) {
+          const double D = L.D[side] > 0.0 ? L.D[side] : hertz_compliance(wc, ws.load.E, ws.load.nu);
+          N = std::pow(d / D, 1.5);
+        }
+        if (!(N <= ws.load.load_limit * L.N0[side]))
+          throw ModelDomainError(std::string(side == 0 ? "left" : "right") + " wheel: penetration " +
+                                 number_text(d * 1e3) + " mm (" + number_text(N / L.N0[side]) +
+                                 " static loads) is beyond the normal-contact law's range (up to " +
+                                 number_text(ws.load.load_limit) + " times the static wheel load " +
+                                 number_text(L.N0[side] * 1e-3) + " kN)");
+        loads.N[side] = N;
+      }
+      c = wheelset_forces(src, r0_[n], V, p[1], w[1], p[5], w[5], wr_.G, wr_.mu, wr_.creep, spin_, spin, &rail, &loads);
+    } catch (const ModelDomainError& e) {
+      throw ModelDomainError("wheelset " + b.name + ": " + e.what());
+    }
+    // Forces at the contact points (p_s, -r_s) from the axle centre; less gravity and the preloads.
+    const WheelForces* wf[2] = {&c.left, &c.right};
+    double Fz = 0.0, Mx = 0.0;
+    for (int side = 0; side < 2; ++side) {
+      Fz += wf[side]->Q();
+      Mx += wheel[side].position * wf[side]->Q() + wheel[side].radius * wf[side]->Y();
+    }
+    q[1] += c.Fy;
+    q[2] += Fz - L.Fz;
+    q[3] += Mx - L.Mx;
+    q[5] += c.Mz;
+    if (wr_.gyroscopic) {
+      const double H = b.inertia[4] * (V / r0_[n] + c.spin);  // the wheelset's spin momentum [N m s]
+      q[5] -= H * w[3];
+      q[3] += H * w[5];
+    }
+    if (L.track >= 0)
+      for (int side = 0; side < 2; ++side)
+        wr_.track.rhs(x + L.track + 4 * side, -(wf[side]->Q() - ws.load.static_load[side]), f[side],
+                      vf[side], dx + L.track + 4 * side);
+  }
+
   // Inverse of the inertia tensor restricted to the free rotations (zero rows/columns for held ones).
   static std::array<double, 9> free_inverse(const Body& b) {
     std::array<double, 9> out{};
@@ -260,7 +416,8 @@ class Assembler : public Model, public TrackDriven {
     }
   }
 
-  void evaluate(double t, const double* x, double V, double* dx, WheelsetForces* wout) const {
+  void evaluate(double t, const double* x, double V, double* dx, WheelsetForces* wout,
+                std::array<double, 2>* pen = nullptr) const {
     const int nb = static_cast<int>(bodies_.size());
     double pos[6 * kMaxBodies], vel[6 * kMaxBodies], Q[6 * kMaxBodies];
     const double* v = x + n_coords_;
@@ -289,6 +446,12 @@ class Assembler : public Model, public TrackDriven {
         continue;
       }
       WheelsetForces c;
+      if (loaded_[n].on) {
+        loaded_forces(n, V, x, r, p, w, q, spin[n], dx, c, pen ? pen[n].data() : nullptr);
+        dspin[n] = spin_ == Spin::dynamic ? c.spin_torque / b.inertia[4] : -spin[n] / kUnusedRelaxation;
+        if (wout) wout[n] = c;
+        continue;
+      }
       try {
         c = wheelset_forces(*sources_[ws.source], r0_[n], V, p[1], w[1], p[5], w[5], wr_.G, wr_.mu, wr_.creep, spin_,
                             spin[n], track_ ? &r : nullptr);
@@ -332,7 +495,8 @@ class Assembler : public Model, public TrackDriven {
   std::vector<int> coord_;  // 6 per body
   std::vector<std::array<double, 9>> rotation_inverse_;
   std::vector<double> r0_;
-  int n_coords_ = 0, n_internal_ = 0;
+  std::vector<Loaded> loaded_;
+  int n_coords_ = 0, n_internal_ = 0, n_track_ = 0;
   Spin spin_ = Spin::held;
 };
 

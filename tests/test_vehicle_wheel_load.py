@@ -1,0 +1,192 @@
+"""Wheelsets with vertical and roll freedom in the vehicle assembler (docs/vehicles.md, "Wheelsets with
+vertical and roll freedom"): each wheel on Hertz's normal contact from its contact table's patch, the
+moving track optional. Checked against closed forms (Hertz's approach by railhopf's Python contact code,
+the bounce and roll frequencies of the wheelset on its springs, the chain of wheelset, rail and sleeper),
+the static weight share, the linear random-vibration integral, and the bad-input cases."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from railhopf import Problem, _core
+from railhopf.analysis import vehicle_check
+from railhopf.contact.hertz import hertz_approach
+from railhopf.contact.spec import contact_source
+from railhopf.errors import InputError
+
+G = 9.81
+TABLE = "S1002_60E1_1in40_g1435_fb1360_r043"
+# One car17 VEHICLE 1 wheelset with its carried share (a quarter of the body and half a frame, bouncing
+# only) on the CRH380A primary springs, as the hand-written wheelset-vertical's set "jenkins1974".
+MC, MW, IWX, KPZ, CPZ, DP = 10530.0, 1751.8, 631.0, 1.176e6, 20.0e3, 1.0
+E, NU = 2.1e11, 0.27
+TRACK = {"mr": 60.0, "ms": 185.0, "kpad": 1.5e9, "cpad": 40.0e3, "kbal": 1.6666666666666666e8, "cbal": 67901.23456790124}
+
+
+def description(tmp_path, track_model="rigid", free='["z", "roll"]', extra="", track=None):
+    """The one-wheelset description: carried mass (z only) on two primary springs on the wheelset."""
+    track = {**TRACK, **(track or {})}
+    units = {"mr": "kg", "ms": "kg", "kpad": "N/m", "cpad": "N s/m", "kbal": "N/m", "cbal": "N s/m"}
+    track_table = "\n".join(f'{k} = {{ value = {v!r}, unit = "{units[k]}" }}' for k, v in track.items())
+    text = f'''name = "carried-wheelset"
+description = "one wheelset with its carried mass on Hertz normal contact"
+contact = "{TABLE}"
+track_model = "{track_model}"
+
+[wheel_rail]
+G = {{ value = 82677000000.0, unit = "Pa" }}
+mu = {{ value = 0.3, unit = "1" }}
+creep = {{ value = "she", unit = "1" }}
+spin = {{ value = 0.0, unit = "1" }}
+gyroscopic = false
+E = {{ value = {E!r}, unit = "Pa" }}
+nu = {{ value = {NU!r}, unit = "1" }}
+load_limit = {{ value = 10.0, unit = "1" }}
+{extra}
+[track]
+{track_table}
+
+[[body]]
+name = "carried"
+mass = {{ value = {MC!r}, unit = "kg" }}
+inertia = {{ value = [1000.0, 1000.0, 1000.0], unit = "kg m^2" }}
+cg = {{ value = [0.0, 0.0, 1.0], unit = "m" }}
+free = ["z"]
+[body.points]
+left = {{ value = [0.0, {DP!r}, 0.43], unit = "m" }}
+right = {{ value = [0.0, {-DP!r}, 0.43], unit = "m" }}
+
+[[wheelset]]
+name = "w1"
+mass = {{ value = {MW!r}, unit = "kg" }}
+inertia = {{ value = [{IWX!r}, 70.0, 631.0], unit = "kg m^2" }}
+cg = {{ value = [0.0, 0.0, 0.43], unit = "m" }}
+free = {free}
+radius = {{ value = 0.43, unit = "m" }}
+half_gauge = {{ value = 0.75, unit = "m" }}
+[wheelset.points]
+left = {{ value = [0.0, {DP!r}, 0.43], unit = "m" }}
+right = {{ value = [0.0, {-DP!r}, 0.43], unit = "m" }}
+
+[groups.primary]
+kind = "spring-damper"
+kz = {{ value = {KPZ!r}, unit = "N/m" }}
+cz = {{ value = {CPZ!r}, unit = "N s/m" }}
+
+[[element]]
+name = "primary_l"
+group = "primary"
+a = "w1.left"
+b = "carried.left"
+
+[[element]]
+name = "primary_r"
+group = "primary"
+a = "w1.right"
+b = "carried.right"
+'''
+    path = tmp_path / f"carried-{track_model}.toml"
+    path.write_text(text)
+    return path
+
+
+def hertz_springs():
+    """Per wheel at y = 0: the static load N0 = Q0 / cos(delta) [N], Hertz's approach d0 [m] of the table's
+    patch carried to N0 (semi-axes as N^(1/3)), the linearised stiffness 3 N0 / (2 d0) [N/m], the contact
+    angle, position and radius."""
+    c = contact_source(TABLE).at(0.0)
+    angle = c["delta_left_rad"]
+    Q0 = (MC + MW) * G / 2
+    N0 = Q0 / math.cos(angle)
+    s = (N0 / c["normal_left_N"]) ** (1 / 3)
+    d0 = float(hertz_approach(c["a_left_m"] * s, c["b_left_m"] * s, N0, E, NU))
+    return N0, d0, 1.5 * N0 / d0, angle, c["contact_left_m"], c["r_left_m"]
+
+
+@pytest.mark.parametrize("track_model", ["rigid", "moving"])
+def test_static_wheel_loads_and_penetrations(tmp_path, track_model):
+    problem = Problem.of(str(description(tmp_path, track_model)))
+    check = vehicle_check(problem)
+    share = (MC + MW) * G / 2
+    assert check.wheel_loads_n[0] == pytest.approx([share, share], rel=1e-9)
+    N0, d0, *_ = hertz_springs()
+    assert check.penetrations_m[0] == pytest.approx([d0, d0], rel=1e-9)
+    assert 40e-6 < d0 < 150e-6
+    # At rest (the states are measured from the static equilibrium) each wheel carries its share: the
+    # kernel's wheel loads at a slow roll, whose creep forces are negligible (spin creep aside: 1e-3).
+    core = problem.core()
+    x = np.zeros(core.n_states)
+    out = dict(zip(core.output_names, np.asarray(core.outputs(np.zeros(1), x[None, :], 1.0))[0]))
+    assert out["Q1L_N"] == pytest.approx(share, rel=2e-3) and out["d1L_m"] == pytest.approx(d0, rel=1e-12)
+
+
+def test_bounce_and_roll_frequencies_on_the_rigid_track_equal_the_closed_forms(tmp_path):
+    """Bounce: the chain carried mass / 2 - Kpz - Mw / 2 - Hertz cos^2(delta); roll: the wheelset on the
+    primary springs' 2 Kpz dp^2 and the Hertz springs at the arm p cos(delta) + r sin(delta) of their normals."""
+    from test_wheelset_vertical import chain_frequencies
+
+    core = Problem.of(str(description(tmp_path))).core()
+    _, _, k, delta, p, r = hertz_springs()
+    bounce = chain_frequencies([MC / 2, MW / 2], [KPZ, k * math.cos(delta) ** 2])
+    roll = math.sqrt((2 * KPZ * DP**2 + 2 * k * (p * math.cos(delta) - r * math.sin(delta)) ** 2) / IWX) / (2 * math.pi)
+    hz = np.abs(np.asarray(_core.eigen(core, 50.0).values)) / (2 * np.pi)  # |lambda|: the undamped frequency
+    for f in (*bounce, roll):
+        assert np.min(np.abs(hz - f)) < 0.01 * f, (f, np.sort(hz))
+
+
+def test_bounce_on_the_moving_track_equals_the_chain(tmp_path):
+    from test_wheelset_vertical import chain_frequencies
+
+    core = Problem.of(str(description(tmp_path, "moving"))).core()
+    _, _, k, delta, *_ = hertz_springs()
+    t = TRACK
+    f = chain_frequencies([MC / 2, MW / 2, t["mr"], t["ms"]], [KPZ, k * math.cos(delta) ** 2, t["kpad"], t["kbal"]])
+    hz = np.abs(np.asarray(_core.eigen(core, 30.0).values.imag)) / (2 * np.pi)
+    assert 40 < f[1] < 120  # the P2 mode: wheelset, rail and sleeper on the ballast
+    for fk in f:
+        assert np.min(np.abs(hz - fk)) < 0.02 * fk, (fk, np.sort(hz))
+
+
+def test_penetration_beyond_the_laws_range_is_one_line(tmp_path):
+    core = Problem.of(str(description(tmp_path))).core()
+    names = list(Problem.of(str(description(tmp_path))).plugin.states)
+    x = np.zeros(core.n_states)
+    x[names.index("z_w1")] = -2e-3  # pressed 2 mm into the rails: far beyond 10 static loads
+    with pytest.raises(_core.ModelDomainError, match=r"^wheelset w1: left wheel: penetration 2\.\d+ mm .* beyond the "
+                       r"normal-contact law's range \(up to 10 times the static wheel load"):
+        core.rhs(0.0, x, 50.0)
+
+
+def test_a_lifted_wheel_has_no_load_and_no_creep_force(tmp_path):
+    problem = Problem.of(str(description(tmp_path)))
+    core, names = problem.core(), list(problem.plugin.states)
+    x = np.zeros(core.n_states)
+    x[names.index("z_w1")], x[names.index("phi_w1")] = 50e-6, 1e-4  # 50 um up, the left wheel 75 um more: off
+    out = dict(zip(core.output_names, np.asarray(core.outputs(np.zeros(1), x[None, :], 50.0))[0]))
+    _, d0, *_ = hertz_springs()
+    assert out["d1L_m"] < 0 and out["Q1L_N"] == 0.0 and out["Y1L_N"] == 0.0
+    # The right wheel pressed in by d0 + 25 um: Hertz's N0 ((d0 + 25 um) / d0)^(3/2) (creep forces aside).
+    share = (MC + MW) * G / 2
+    assert out["Q1R_N"] == pytest.approx(share * ((out["d1R_m"]) / d0) ** 1.5, rel=5e-3)
+    assert out["d1R_m"] == pytest.approx(d0 + 25e-6, rel=2e-2)
+
+
+def test_a_track_parameter_out_of_range_is_one_line(tmp_path):
+    path = description(tmp_path, "moving", track={"kbal": -1e8})
+    with pytest.raises(InputError, match=r"carried-moving\.toml:\d+: kbal: -1e\+08 N/m must be positive"):
+        Problem.of(str(path)).core()
+
+
+def test_z_without_roll_is_one_line(tmp_path):
+    with pytest.raises(InputError, match=r":\d+: free: a wheelset's 'z' and 'roll' are free together"):
+        Problem.of(str(description(tmp_path, free='["z"]'))).core()
+
+
+def test_an_unknown_track_model_is_one_line(tmp_path):
+    path = description(tmp_path)
+    path.write_text(path.read_text().replace('track_model = "rigid"', 'track_model = "elastic"'))
+    with pytest.raises(InputError, match=r":\d+: track_model: 'elastic' must be 'rigid' or 'moving'"):
+        Problem.of(str(path)).core()
