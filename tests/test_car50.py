@@ -17,8 +17,8 @@ def test_car50_has_the_bodies_and_arms_of_the_paper():
     assert len(d.bodies) == 15  # car body, two frames, eight arms, four wheelsets
     arms = [b for b in d.bodies if b.parent]
     assert len(arms) == 8 and all(b.free == ("pitch",) for b in arms)
-    # 6 + 2 x 6 + 8 coordinates; the wheelsets in y and yaw while their z and roll are held
-    assert p.plugin.degrees_of_freedom == 6 + 12 + 8 + 4 * 2
+    # 6 + 2 x 6 + 8 coordinates and the wheelsets in y, z, roll and yaw on their wheels
+    assert p.plugin.degrees_of_freedom == 6 + 12 + 8 + 4 * 4
     assert p.values["arm1l.mass"] == 48.2 and p.values["arm1l.Iyy"] == 2.8  # Table 2, VEHICLE 1
 
 
@@ -39,14 +39,25 @@ def _lumped(pset: str) -> dict[str, float]:
     return out
 
 
+def _held(tmp_path, pset: str) -> Problem:
+    """car50 with its wheelsets' z and roll held (car17's wheelsets): the file with their ``free`` edited."""
+    from railhopf.models.vehicle import shipped_descriptions
+
+    text = next(p for p in shipped_descriptions() if p.stem == f"car50-{pset}").read_text()
+    assert text.count('free = ["y", "z", "roll", "yaw"]') == 4
+    path = tmp_path / f"car50-{pset}-held.toml"
+    path.write_text(text.replace('free = ["y", "z", "roll", "yaw"]', 'free = ["y", "yaw"]'))
+    return Problem.of(str(path))
+
+
 @pytest.mark.parametrize("pset", ["vehicle1", "vehicle2"])
-def test_car50_critical_speed_is_car17s_with_the_arms_lumped_into_the_frames(pset):
-    """Measured: vehicle1 345.15 against 345.35 m/s, vehicle2 299.25 against 298.34 m/s (car17: 351.29, 311.20 m/s):
+def test_car50_critical_speed_is_car17s_with_the_arms_lumped_into_the_frames(tmp_path, pset):
+    """car50 and car17 with the wheelsets' z and roll held. Measured: vehicle1 345.15 against 345.35 m/s, vehicle2 299.25 against 298.34 m/s (car17: 351.29, 311.20 m/s):
     the arms' mass on the frames lowers it; with nearly massless arms car50 gives 351.13 and 310.45 m/s, the rest
     (0.05 %, 0.24 %) the axle-box nodes' compliance; the vertical, pitch and longitudinal freedom change it by
     less than 1e-8 relative (docs/models/car50.md)."""
     opts = CriticalOptions(100.0, 500.0)
-    car50 = critical_speed(Problem.of(f"car50-{pset}"), opts).critical_speed_m_s
+    car50 = critical_speed(_held(tmp_path, pset), opts).critical_speed_m_s
     lumped = critical_speed(Problem.of(f"car17-{pset}").with_values(_lumped(pset)), opts).critical_speed_m_s
     car17 = critical_speed(Problem.of(f"car17-{pset}"), opts).critical_speed_m_s
     assert car50 == pytest.approx(lumped, rel=5e-3)
@@ -78,3 +89,25 @@ def test_a_description_declares_its_bogie_mass_as_the_hand_written_car17():
     assert Problem.of("car17-vehicle1").core().bogie_mass == pytest.approx(Problem.of("car17", "vehicle1").core().bogie_mass,
                                                                             rel=1e-15)
     assert Problem.of("car50-vehicle1").core().bogie_mass == pytest.approx(3120.0 + 4 * 48.2 + 2 * 1751.8, rel=1e-15)
+
+
+def test_car50_on_a_track_starts_on_its_rails():
+    """With a track of constant level 3 mm and cross level 1 mrad, the start state puts each wheelset where its
+    rails and the bodies balanced on them: the wheel loads at t = 0 are the static ones (measured within 0.095 %, the
+    cross level's change of the contact geometry), not those of a wheel 3 mm into its rail."""
+    import numpy as np
+
+    from railhopf import _core
+
+    core = Problem.of("car50-vehicle1").core()
+    n = 400
+    core.set_track(_core.TrackInput(-100.0, 0.5, np.zeros(n), np.full(n, 3e-3), np.full(n, 1e-3), np.zeros(n)))
+    x0 = np.asarray(core.equilibrium(60.0))
+    out = dict(zip(core.output_names, np.asarray(core.outputs(np.array([0.0]), x0[None, :], 60.0))[0]))
+    r = Problem.of("car50-vehicle1")
+    from railhopf.analysis.vehicle_check import vehicle_check
+
+    static = vehicle_check(r).wheel_loads_n
+    for k in range(4):
+        for side, lr in enumerate("LR"):
+            assert out[f"Q{k + 1}{lr}_N"] == pytest.approx(static[k][side], rel=2e-3)

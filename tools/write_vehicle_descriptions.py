@@ -187,8 +187,8 @@ ARM = {"vehicle1": (48.2, [0.7, 2.8, 2.6]), "vehicle2": (66.7, [0.3, 2.0, 2.0])}
 
 
 def car50(pset: str) -> str:
-    """Seed 004's 50-DOF vehicle: car17's bodies, geometry and suspension, every body in six coordinates
-    (wheelsets in y and yaw until their vertical freedom comes), eight rotary arms pivoting on the frames."""
+    """The car17 paper's 50-DOF vehicle: car17's bodies, geometry and suspension, the car body and frames in six
+    coordinates, the wheelsets in y, z, roll and yaw on Hertz normal contact, eight rotary arms pivoting on the frames."""
     v, s, doc = _load("car17", pset)
     r0 = 0.43 if pset == "vehicle1" else 0.46
     vehicle = "VEHICLE 1" if pset == "vehicle1" else "VEHICLE 2"
@@ -206,9 +206,12 @@ def car50(pset: str) -> str:
           "# suspension; written by tools/write_vehicle_descriptions.py.",
           f'name = "car50-{pset}"',
           f'description = "car50 {pset}: the car17 paper\'s 50-DOF vehicle ({vehicle}), car body and frames in six '
-          'coordinates, eight axle-box rotary arms in pitch, four wheelsets in y and yaw (z and roll held)"')
+          'coordinates, eight axle-box rotary arms in pitch, four wheelsets in y, z, roll and yaw on Hertz normal contact"')
     w.add(f'contact = "{doc["contact"]}"')
     w.wheel_rail(v, s, False)
+    w.add(f"E = {_entry(2.1e11, 'Pa', 'steel (as the wheelset-vertical set jenkins1974)')}",
+          f"nu = {_entry(0.27, '1', 'steel, consistent with G = 82.677 GPa of the contact tables')}",
+          f"load_limit = {_entry(10.0, '1', 'assumed: far above the largest dynamic wheel load (EN 14363, 170 kN: 2.8 static loads)')}")
     six = ["x", "y", "z", "roll", "pitch", "yaw"]
     car_points = {}
     for m, x in ((1, lc), (2, -lc)):
@@ -234,8 +237,8 @@ def car50(pset: str) -> str:
                   f"cg = {_entry([xa, y, r0], 'm', arm_geo)}", "[link.points]", f"box = {_entry([xa, y, r0], 'm')}")
     for n, xa, _ in axles:
         w.body("wheelset", f"w{n}", (v["Mw"], s["Mw"]), ([v["Iwz"], v["Iwy"], v["Iwz"]],
-               s["Iwz"] + "; roll inertia taken equal to Iwz, as Table 2 gives I_wx = I_wz"),
-               [xa, 0.0, r0], ["y", "yaw"], {"left": [xa, dp, r0], "right": [xa, -dp, r0]}, geo,
+               s["Iwz"] + "; roll inertia I_wx = I_wz, as Table 2 gives them"),
+               [xa, 0.0, r0], ["y", "z", "roll", "yaw"], {"left": [xa, dp, r0], "right": [xa, -dp, r0]}, geo,
                (f"radius = {_entry(r0, 'm', 'the contact table ' + doc['contact'])}",
                 f"half_gauge = {_entry(0.75, 'm', 'nominal half distance of the contact points')}"))
     w.group("axle_box", "spring-damper", {"kx": (v["Kpx"], "N/m", s["Kpx"] + " (car17's primary kx, at the node)"),

@@ -211,6 +211,65 @@ class Assembler : public Model, public TrackDriven {
 
   void rhs(double t, const double* x, double V, double* dx) const override { evaluate(t, x, V, dx, nullptr); }
 
+  // The zero state (the coordinates are measured from the static equilibrium on the ideal track). With a
+  // track, each wheelset on its wheels on the rigid track starts where its rails are at t = 0: centred
+  // on their alignment, at their level and cross level (and the rates), raised and rolled by the contact
+  // geometry there (the kinematic surface of loaded_forces), and the suspended bodies where their
+  // elements' forces balance on those wheelsets (linear stiffness), so that a run starts at the static
+  // penetrations and wheel loads, as wheelset_vertical.hpp does.
+  void equilibrium(double V, double* x) const override {
+    for (int i = 0; i < n_states(); ++i) x[i] = 0.0;
+    if (!track_) return;
+    place_wheelsets_on_rails(V, x);
+    // The suspended bodies' free coordinates c: element forces f(u_w + u_c) = 0, K u_c = f(u_w).
+    std::vector<int> cols;
+    for (int i = 0; i < 6 * static_cast<int>(bodies_.size()); ++i)
+      if (coord_[i] >= 0 && bodies_[i / 6].wheelset < 0) cols.push_back(i);
+    if (cols.empty()) return;
+    const size_t n = 6 * bodies_.size();
+    std::vector<double> u(n, 0.0), zero(n, 0.0);
+    for (size_t i = 0; i < n; ++i)
+      if (coord_[i] >= 0 && bodies_[i / 6].wheelset >= 0) u[i] = x[coord_[i]];
+    const std::vector<double> f = element_forces(u, zero);
+    const int m = static_cast<int>(cols.size());
+    Eigen::MatrixXd K(m, m);
+    Eigen::VectorXd rhs(m);
+    const double h = 1e-6;
+    for (int j = 0; j < m; ++j) {
+      std::vector<double> up(n, 0.0), um(n, 0.0);
+      up[cols[j]] = h, um[cols[j]] = -h;
+      const std::vector<double> fp = element_forces(up, zero), fm = element_forces(um, zero);
+      for (int i = 0; i < m; ++i) K(i, j) = -(fp[cols[i]] - fm[cols[i]]) / (2 * h);
+    }
+    for (int i = 0; i < m; ++i) rhs(i) = f[cols[i]];
+    const Eigen::VectorXd uc = K.completeOrthogonalDecomposition().solve(rhs);
+    for (int i = 0; i < m; ++i) x[coord_[cols[i]]] = uc(i);
+  }
+
+ private:
+  // The loaded wheelsets of the start state on a track (equilibrium): y, z, roll and their rates from the
+  // rails at t = 0 and the kinematic surface there.
+  void place_wheelsets_on_rails(double V, double* x) const {
+    for (size_t n = 0; n < wheelsets_.size(); ++n) {
+      const Loaded& L = loaded_[n];
+      if (!L.on || L.track >= 0) continue;
+      const int b = wheelsets_[n].body, y = coord_[6 * b + 1], z = coord_[6 * b + 2], roll = coord_[6 * b + 3];
+      const RailInput r = rail_input(0.0, V, bodies_[b].cg[0], static_cast<int>(n) + 1);
+      double z0 = 0.0, phi0 = 0.0;
+      for (const double yw : {-0.5 * r.g, 0.5 * r.g}) {  // the wheels' lateral positions on their rails
+        double zs, dzs, phis, dphis;
+        L.surface.eval(yw, zs, dzs, phis, dphis);
+        if (L.surface.has_roll()) phis = sources_[wheelsets_[n].source]->at(yw).roll;
+        z0 += 0.5 * zs, phi0 += 0.5 * phis;
+      }
+      if (y >= 0) x[y] = r.a, x[n_coords_ + y] = r.va;
+      x[z] = r.z + z0, x[n_coords_ + z] = r.vz;
+      x[roll] = std::sin(r.c) + phi0, x[n_coords_ + roll] = std::cos(r.c) * r.vc;
+    }
+  }
+
+ public:
+
   // Per wheelset n and wheel L/R: guiding force Y, wheel load Q (the contact source's) and wear number T gamma [N];
   // then the acceleration outputs.
   std::vector<std::string> output_names() const override {
