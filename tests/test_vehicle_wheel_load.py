@@ -190,3 +190,67 @@ def test_an_unknown_track_model_is_one_line(tmp_path):
     path.write_text(path.read_text().replace('track_model = "rigid"', 'track_model = "elastic"'))
     with pytest.raises(InputError, match=r":\d+: track_model: 'elastic' must be 'rigid' or 'moving'"):
         Problem.of(str(path)).core()
+
+
+@pytest.mark.slow  # 4.5 s: 12.5 s of track at 80 m/s
+def test_wheel_load_rms_on_the_german_high_track_equals_the_linear_integral(tmp_path):
+    """On the moving track: the simulated wheel-load standard deviation over the German high track's
+    level at 80 m/s against the integral of |H|^2 S over the band, H from the kernel's Jacobian and input
+    matrices and the wheel load's row d Q / dx (linear_response_rms), within 5 %."""
+    from railhopf.analysis import linear_response_rms
+    from railhopf.track import COMPONENTS, synthesize
+
+    problem, speed, length = Problem.of(str(description(tmp_path, "moving"))), 80.0, 500.0
+    cf = linear_response_rms(problem, speed=speed, spectrum="german-high", wavelengths=(1.0, 100.0), output="Q1L_N",
+                             component="level")["rms"]
+    m = problem.core()
+    tr = synthesize("german-high", length, seed=3)
+    level = tr.level[:-1]
+    # Periodic: the second pass is the steady response; shifted to start at the vehicle's rest level (a
+    # constant level moves nothing but the rest position).
+    twice = np.concatenate([level, level, level[:1]]) - level[0]
+    m.set_track(_core.TrackInput(0.0, tr.uniform_step(), *[twice if c == "level" else 0 * twice for c in COMPONENTS]))
+    T = 2 * length / speed
+    times = np.linspace(T - length / speed, T, 40001)
+    sol = _core.integrate(m, speed, 0.0, np.zeros(m.n_states), T,
+                          solver=_core.Solver(rtol=1e-8, atol=1e-12), save_at=_core.SaveAt(t=times))
+    assert sol.status == "success", sol.message
+    q = np.asarray(m.outputs(sol.t, sol.x, speed))[:, list(m.output_names).index("Q1L_N")]
+    share = (MC + MW) * G / 2
+    assert 0.3 * share < cf < 0.6 * share
+    assert float(np.std(q[:-1])) == pytest.approx(cf, rel=0.05)
+
+
+def test_liftoff_watch_finds_each_loss_of_contact_across_pieces():
+    from railhopf.analysis.simulate import LiftOffWatch
+
+    t = np.linspace(0.0, 2.0, 2001)
+    d = np.cos(2 * np.pi * t) * 1e-5  # off on (0.25, 0.75) and (1.25, 1.75) s
+    watch = LiftOffWatch(speed_m_s=40.0, limit_s=0.4)
+    for piece in np.array_split(np.arange(t.size), 7):  # pieces that cut through the intervals
+        watch.add(t[piece], {"d1L_m": d[piece], "Q1L_N": d[piece]})
+    assert watch.count == 2
+    wheel, start, duration, position = watch.risk
+    assert wheel == "1L" and start == pytest.approx(0.25, abs=1e-6) and duration == pytest.approx(0.5, abs=1e-6)
+    assert position == pytest.approx(40.0 * 0.25, abs=1e-4)
+    assert LiftOffWatch(40.0, limit_s=0.6).risk is None
+
+
+def test_a_long_lift_off_in_simulate_is_a_derailment_risk_with_time_and_position(tmp_path):
+    """The wheelset dropped from 0.5 mm above its rest: in the air for sqrt(2 h / a), a = 2 Q0 / Mw (the
+    preloads; the primary springs' change aside), 3.8 ms; a limit of 2 ms makes it a risk, exit 4."""
+    from click.testing import CliRunner
+
+    from railhopf.cli import main
+
+    path = description(tmp_path)
+    r = CliRunner().invoke(main, ["simulate", "--model", str(path), "--speed", "50", "--t-end", "0.05", "--init",
+                                  "z_w1=0.0005", "--liftoff-limit", "0.002", "--json"])
+    assert r.exit_code == 4, r.output
+    line = r.stderr.strip().splitlines()[-1]
+    assert line.startswith("derailment risk: wheel 1L lifted off for more than 2 ms (") and "from t = 0 s, 0 m" in line
+    air = float(line.split("(")[1].split(" ms")[0]) * 1e-3
+    assert air == pytest.approx(math.sqrt(2 * 0.0005 / (2 * (MC + MW) * G / 2 / MW)), rel=0.1)
+    r = CliRunner().invoke(main, ["simulate", "--model", str(path), "--speed", "50", "--t-end", "0.05", "--init",
+                                  "z_w1=0.0005", "--liftoff-limit", "0.02", "--json"])
+    assert r.exit_code == 0, r.output

@@ -14,7 +14,7 @@ from railhopf.errors import AnalysisError, InputError
 from railhopf.problem import Problem
 
 __all__ = ["SimulateOptions", "Simulation", "simulate", "simulate_chunks", "Chunk", "SimulationSummary",
-           "DIVERGENCE_BOUND", "MAX_HISTORY_POINTS", "CHUNK_POINTS", "output_points"]
+           "DIVERGENCE_BOUND", "MAX_HISTORY_POINTS", "CHUNK_POINTS", "output_points", "LiftOffWatch", "LIFTOFF_LIMIT_S"]
 
 #: Output points per kernel call of a simulation computed in pieces (bounds its memory).
 CHUNK_POINTS = 100_000
@@ -25,6 +25,9 @@ DIVERGENCE_BOUND = 1.0
 #: Output step [s] and RK4 step [s] unless given.
 OUTPUT_DT_S = 1e-3
 RK4_DT_S = 1e-4
+#: Longest loss of contact [s] of a wheel that carries its load (a penetration output ``d<wheel>_m``)
+#: before a simulation reports a derailment risk (as ``railhopf joint``).
+LIFTOFF_LIMIT_S = 0.01
 #: Classical RK4 is stable for |h lambda| up to about 2.785 (real axis); larger fixed steps are refused.
 RK4_STABILITY = 2.785
 
@@ -69,9 +72,10 @@ class Simulation:
 
 
 def derailment_quotients(outputs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """|Y|/Q of every wheel with guiding force Y<wheel>_N and wheel load Q<wheel>_N outputs."""
-    return {f"YQ{k[1:-2]}": np.abs(v) / outputs["Q" + k[1:]] for k, v in outputs.items()
-            if k.startswith("Y") and "Q" + k[1:] in outputs}
+    """|Y|/Q of every wheel with guiding force Y<wheel>_N and wheel load Q<wheel>_N outputs (0 where the wheel
+    carries no load: lifted off, it has no guiding force either)."""
+    return {f"YQ{k[1:-2]}": np.divide(np.abs(v), q, out=np.zeros(np.shape(v)), where=q > 0)
+            for k, v in outputs.items() if k.startswith("Y") and (q := outputs.get("Q" + k[1:])) is not None}
 
 
 @dataclass
@@ -87,12 +91,61 @@ class Chunk:
     message: str = ""
 
 
+class LiftOffWatch:
+    """The losses of contact (negative penetration, ends interpolated linearly) of the wheels with a
+    penetration output ``d<wheel>_m``, piece by piece: ``count`` of them, and ``risk``, the first one
+    longer than ``limit_s`` [s]: (wheel, start [s], duration [s], position [m] = speed x start)."""
+
+    def __init__(self, speed_m_s: float, limit_s: float = LIFTOFF_LIMIT_S):
+        self.speed, self.limit = speed_m_s, limit_s
+        self.count = 0
+        self.risk: tuple[str, float, float, float] | None = None
+        self._last: dict[str, tuple[float, float]] = {}
+        self._start: dict[str, float] = {}
+
+    def add(self, t: np.ndarray, outputs: Mapping[str, np.ndarray]) -> None:
+        for key, d in outputs.items():
+            if not (key.startswith("d") and key.endswith("_m")) or not t.size:
+                continue
+            wheel = key[1:-2]
+            tt, dd = (np.r_[self._last[wheel][0], t], np.r_[self._last[wheel][1], d]) if wheel in self._last else (t, d)
+            if wheel not in self._last and dd[0] < 0:
+                self._begin(wheel, float(tt[0]))
+            self._last[wheel] = (float(t[-1]), float(d[-1]))
+            off = dd < 0
+            for i in np.flatnonzero(off[1:] != off[:-1]) + 1:
+                tc = float(tt[i - 1] + (tt[i] - tt[i - 1]) * dd[i - 1] / (dd[i - 1] - dd[i]))
+                if off[i]:
+                    self._begin(wheel, tc)
+                else:
+                    self._check(wheel, self._start.pop(wheel), tc)
+            if wheel in self._start:  # still off at the end of the piece
+                self._check(wheel, self._start[wheel], float(t[-1]))
+
+    def _begin(self, wheel: str, t: float) -> None:
+        self._start[wheel] = t
+        self.count += 1
+
+    def _check(self, wheel: str, start: float, end: float) -> None:
+        if self.risk is None and end - start > self.limit:
+            self.risk = (wheel, start, end - start, self.speed * start)
+
+    def message(self) -> str:
+        """The derailment risk in one line ("" without one)."""
+        if self.risk is None:
+            return ""
+        wheel, start, duration, position = self.risk
+        return (f"derailment risk: wheel {wheel} lifted off for more than {self.limit * 1e3:.3g} ms ({duration * 1e3:.3g} "
+                f"ms seen) from t = {start:.6g} s, {position:.6g} m along the track")
+
+
 class SimulationSummary:
     """Amplitudes, final state and output ranges of a simulation accumulated piece by piece
-    (the CLI's summary without holding the history)."""
+    (the CLI's summary without holding the history); ``liftoff`` the losses of contact."""
 
-    def __init__(self, state_names: tuple[str, ...], t_from: float):
+    def __init__(self, state_names: tuple[str, ...], t_from: float, liftoff: LiftOffWatch | None = None):
         self.state_names, self.t_from = state_names, t_from
+        self.liftoff = liftoff or LiftOffWatch(0.0)
         n = len(state_names)
         self.max_abs = np.zeros(n)
         self.max_abs_late = np.zeros(n)
@@ -108,6 +161,7 @@ class SimulationSummary:
         self.status, self.message = c.status, c.message
         if not c.t.size:
             return
+        self.liftoff.add(c.t, c.outputs)
         late = c.t >= self.t_from
         a = np.abs(c.x)
         self.max_abs = np.fmax(self.max_abs, a.max(axis=0))

@@ -10,8 +10,8 @@ from rich.console import Console
 from rich.table import Table
 
 from railhopf.analysis._common import ATOL, RTOL
-from railhopf.analysis.simulate import (MAX_HISTORY_POINTS, OUTPUT_DT_S, RK4_DT_S, SimulateOptions, Simulation,
-                                       SimulationSummary,
+from railhopf.analysis.simulate import (LIFTOFF_LIMIT_S, MAX_HISTORY_POINTS, OUTPUT_DT_S, RK4_DT_S, LiftOffWatch,
+                                       SimulateOptions, Simulation, SimulationSummary,
                                        derailment_quotients, output_points, simulate_chunks)
 from railhopf.cli._common import (DIVERGED_EXIT, check_count, checks_outputs, emit_json, interrupted_exit,
                                   model_options, progress_bar, reports_errors, yes_option)
@@ -41,13 +41,17 @@ MAX_OUTPUT_POINTS = 1e8
               help="Phase portrait of two states over the second half, e.g. yw1,yt:phase.png.")
 @click.option("--allow-divergence", is_flag=True,
               help="Keep a diverged run (a coordinate beyond 1 m or 1 rad), marked, and exit 0.")
+@click.option("--liftoff-limit", default=LIFTOFF_LIMIT_S, show_default=True,
+              help="Wheels that carry their load: longest loss of contact before a derailment risk is reported [s].")
 @yes_option
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON document (summary and amplitudes).")
 @reports_errors
 @checks_outputs(files=("out",), plots=("plot",))
 def simulate(problem, speed, t_end, init, method, dt, output_dt, rtol, atol, out, plot, phase,
-             allow_divergence, yes, as_json):
-    """Integrate the model at constant speed from an initial disturbance."""
+             allow_divergence, liftoff_limit, yes, as_json):
+    """Integrate the model at constant speed from an initial disturbance. A wheel that carries its load
+    (a penetration output) and lifts off for longer than --liftoff-limit is a derailment risk: reported
+    with its time and position, exit status 4, the history still written."""
     plugin, pset = problem.plugin, problem.params
     phase_states, phase_png = None, None
     if phase:
@@ -68,7 +72,9 @@ def simulate(problem, speed, t_end, init, method, dt, output_dt, rtol, atol, out
                          "raise --output-dt or shorten --t-end")
     check_count(points, MAX_OUTPUT_POINTS, f"output points of t-end {t_end:g} s every {output_dt:g} s", yes)
     half = t_end / 2
-    summary = SimulationSummary(plugin.states, half)
+    if not (liftoff_limit > 0 and np.isfinite(liftoff_limit)):
+        raise InputError(f"--liftoff-limit {liftoff_limit:g} s must be positive")
+    summary = SimulationSummary(plugin.states, half, LiftOffWatch(speed, liftoff_limit))
     kept: list = []  # the pieces, for --plot and --phase
     stream, t_done = None, 0.0
     try:
@@ -132,9 +138,11 @@ def simulate(problem, speed, t_end, init, method, dt, output_dt, rtol, atol, out
                    "method": method, "points": summary.points, "nfev": summary.nfev, "amplitude": amps,
                    "final_state": dict(zip(plugin.states, summary.final_state.tolist())),
                    "outputs_range": summary.ranges, "status": summary.status, "t_last_s": summary.t_last,
-                   "message": summary.message})
+                   "message": summary.message, "liftoffs": summary.liftoff.count,
+                   "derailment_risk": summary.liftoff.message()})
         if failed:
             sys.exit(1)  # as any error, with the history so far printed and kept
+        _derailment_exit(summary)
         return
     table = Table(title=f"{plugin.name} ({pset.name}) at {speed:g} m/s, {method}" +
                         (f", DIVERGED at t = {summary.t_last:.4g} s" if diverged else "") +
@@ -147,6 +155,14 @@ def simulate(problem, speed, t_end, init, method, dt, output_dt, rtol, atol, out
     Console().print(table)
     if failed:
         sys.exit(1)
+    _derailment_exit(summary)
+
+
+def _derailment_exit(summary: SimulationSummary) -> None:
+    """A derailment risk: its line on stderr, exit status 4 (the history written)."""
+    if summary.liftoff.risk is not None:
+        click.echo(summary.liftoff.message(), err=True)
+        sys.exit(DIVERGED_EXIT)
 
 
 def _open_csv(out, plugin, pset, speed, method, chunk) -> CsvStream:
