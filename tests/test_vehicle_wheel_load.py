@@ -254,3 +254,24 @@ def test_a_long_lift_off_in_simulate_is_a_derailment_risk_with_time_and_position
     r = CliRunner().invoke(main, ["simulate", "--model", str(path), "--speed", "50", "--t-end", "0.05", "--init",
                                   "z_w1=0.0005", "--liftoff-limit", "0.02", "--json"])
     assert r.exit_code == 0, r.output
+
+
+def test_dytsi_cooperrider_vertical_has_dytsis_normal_force_law():
+    """DYTSI's N = N0 (1 + dq / q0)^(3/2) (WheelSetComponent.cpp:1077) with q0 the RSGEO table's static
+    penetration at y = 0: the wheelset pressed 10 um down adds dq = 10 um cos(delta) on both wheels."""
+    from railhopf.models.vehicle import shipped_descriptions
+
+    path = next(p for p in shipped_descriptions() if p.stem == "dytsi-cooperrider-vertical")
+    problem = Problem.of(str(path))
+    check = vehicle_check(problem)
+    q0 = problem.values["static_approach"]
+    assert q0 == pytest.approx(7.01077e-05) and check.penetrations_m == pytest.approx(np.full((4, 2), q0), rel=1e-12)
+    core, names = problem.core(), list(problem.plugin.states)
+    x = np.zeros(core.n_states)
+    x[names.index("z_w1")] = -10e-6
+    out = dict(zip(core.output_names, np.asarray(core.outputs(np.zeros(1), x[None, :], 1.0))[0]))
+    delta = contact_source(problem.plugin.vehicle.contact).at(0.0)["delta_left_rad"]
+    N0 = check.wheel_loads_n[0, 0] / math.cos(delta)
+    dq = 10e-6 * math.cos(delta)
+    assert out["d1L_m"] == pytest.approx(q0 + dq, rel=1e-9)
+    assert out["Q1L_N"] == pytest.approx(N0 * (1 + dq / q0) ** 1.5 * math.cos(delta), rel=2e-3)

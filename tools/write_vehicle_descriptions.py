@@ -245,10 +245,11 @@ DYTSI_XML = {"r0": (0.425, 22), "h1": (0.0762, 23), "h2": (1.5584, 24), "a": (0.
              "D6": (166669.0, 51)}
 
 
-def dytsi() -> str:
+def dytsi(vertical: bool = False) -> str:
     """DYTSI's Cooperrider car with DYTSI's own degrees of freedom (bodies in y, z, roll, pitch, yaw;
-    wheelsets in y and yaw, their z and roll held until a normal contact model exists; free spin), its
-    yaw spring in parallel with its damper, gravity; every value and point cites DYTSI's file and line."""
+    wheelsets in y and yaw, their z and roll held, or with ``vertical`` free on DYTSI's normal contact
+    N0 (1 + dq / q0)^(3/2); free spin), its yaw spring in parallel with its damper, gravity; every value
+    and point cites DYTSI's file and line."""
     x = {k: v for k, (v, _) in DYTSI_XML.items()}
 
     def xml(*keys: str) -> str:
@@ -258,19 +259,25 @@ def dytsi() -> str:
     zb, zc = r0 + x["h1"], r0 + x["h1"] + x["h2"]  # frame and car body centres (CPP:338-339, CPP:323)
     free = ["y", "z", "roll", "pitch", "yaw"]
     w = Writer()
+    held = ("# rotation (spin = 2). DYTSI's wheelsets also move in z and roll on an elastic normal contact:",
+            "# they are held here (dytsi-cooperrider-vertical.toml frees them). The yaw spring k6 acts in parallel",
+            "# with the yaw damper")
+    loaded = ("# rotation (spin = 2), and in z and roll on DYTSI's elastic normal contact N = N0 (1 + dq / q0)^(3/2)",
+              "# (src/GeneralModel/WheelSetComponent.cpp:1077 @8c3d600), q0 the static penetration of DYTSI's RSGEO",
+              "# table at y = 0. The yaw spring k6 acts in parallel with the yaw damper")
     w.add("# The Cooperrider full car of DYTSI (D. Bigoni, DTU; github.com/daniele-bigoni/dytsi) with DYTSI's own",
           "# degrees of freedom: car body and frames in y, z, roll, pitch, yaw; wheelsets in y and yaw and their",
-          "# rotation (spin = 2). DYTSI's wheelsets also move in z and roll on an elastic normal contact, which the",
-          "# kernel does not have yet: they are held here. The yaw spring k6 acts in parallel with the yaw damper",
-          "# D6 (CPP:449-462: two links between the same points). Every value cites DYTSI's file and line:",
+          *(loaded if vertical else held)[:-1], (loaded if vertical else held)[-1] +
+          " D6 (CPP:449-462: two links between the same points). Every value cites DYTSI's file and line:",
           "#   XML = input/InputFiles/inputBifurcation-Cooperrider-straight.xml @d66cf61a3a6a7669d82542f96c8d3e2a3889e3cb",
           "#   CPP = src/Models/CooperriderOrthogonalModel.cpp @303a11153a456b41fee68b4b58246c3b14685af6",
           "# Points: DYTSI gives each connection point relative to the centre of its body; here they are",
           f"# absolute, the axles at r0 = {r0} m, the frames' centres r0 + h1, the car body's r0 + h1 + h2 (CPP:323, 338-339).",
           "# Written by tools/write_vehicle_descriptions.py.",
-          'name = "dytsi-cooperrider"',
+          f'name = "dytsi-cooperrider{"-vertical" if vertical else ""}"',
           'description = "DYTSI\'s Cooperrider car (Bigoni, DTU) with its own degrees of freedom: bodies in y, z, roll, '
-          'pitch, yaw; wheelsets in y, yaw and spin (z and roll held)"',
+          'pitch, yaw; wheelsets in y, ' + ('z, roll, yaw and spin on its normal contact N0 (1 + dq/q0)^(3/2)"' if vertical
+                                           else 'yaw and spin (z and roll held)"'),
           'contact = "S1002_UIC60_1in40_rsgeo_dytsi_r0425.dat"',
           'gravity = { value = 9.81, unit = "m/s^2", source = "DYTSI CPP:45 @303a111 (g)" }',
           "", "[wheel_rail]",
@@ -279,6 +286,13 @@ def dytsi() -> str:
           f'creep = {_entry("she", "1", "DYTSI src/GeneralModel/WheelSetComponent.cpp @303a111 (SHE: Shen-Hedrick-Elkins)")}',
           f'spin = {_entry(2, "1", "DYTSI: the wheelsets rotate freely (their pitch degree of freedom)")}',
           "gyroscopic = true")
+    if vertical:
+        w.add(f'E = {_entry(2.1e11, "Pa", "DYTSI CPP:631 @303a111 (E of G = E / (2 (1 - nu)))")}',
+              f'nu = {_entry(0.27, "1", "DYTSI CPP:631 @303a111")}',
+              f'load_limit = {_entry(10.0, "1", "assumed: DYTSI has no limit; beyond 10 static loads the contact yields")}',
+              "static_approach = " + _entry(7.01077e-05, "m", "DYTSI input/RSGEO/1o40/RSGEO.dat @d66cf61, column "
+                                            "Penetration (RSG_qN of WheelSetComponent.cpp:1076) at y = 0 (railhopf "
+                                            "data/contact/S1002_UIC60_1in40_rsgeo_dytsi_r0425.dat)"))
     lat, lat_f = a + x["l1"] + x["l2"] + x["l3"], a + x["l1"] + x["l2"]
     yaw_y = a + x["l1"] + x["l2"] + x["l3"] / 2
     car, frames = {}, {1: {}, 2: {}}
@@ -307,7 +321,8 @@ def dytsi() -> str:
         pts = {f"lat{lr}": [xw, sy * a, r0] for lr, sy in (("l", 1.0), ("r", -1.0))}  # CPP:714
         pts |= {f"s1{lr}": [xw, sy * x["s1"], r0] for lr, sy in (("l", 1.0), ("r", -1.0))}  # CPP:750, 789
         w.body("wheelset", f"w{n}", (1022.0, "DYTSI CPP:625 @303a111"),
-               ([678.0, 80.0, 678.0], "DYTSI CPP:626-628 @303a111 (Ix, Iy, Iz)"), [xw, 0.0, r0], ["y", "yaw"], pts,
+               ([678.0, 80.0, 678.0], "DYTSI CPP:626-628 @303a111 (Ix, Iy, Iz)"), [xw, 0.0, r0],
+               ["y", "z", "roll", "yaw"] if vertical else ["y", "yaw"], pts,
                xml("u1", "u2", "r0") + "; CPP:647 (wheelsets at +-u2 from the frame centre)",
                (f"radius = {_entry(r0, 'm', xml('r0'))}", f"half_gauge = {_entry(a, 'm', xml('a'))}"))
     w.group("primary_lateral", "spring-damper", {"ky": (x["k1"], "N/m", xml("k1") + ", CPP:715"),
@@ -346,6 +361,7 @@ def main() -> int:
         (out / f"car17-{pset}.toml").write_text(car17(pset))
     (out / "car17-vehicle1-arb.toml").write_text(car17("vehicle1", variant=True))
     (out / "dytsi-cooperrider.toml").write_text(dytsi())
+    (out / "dytsi-cooperrider-vertical.toml").write_text(dytsi(vertical=True))
     return 0
 
 

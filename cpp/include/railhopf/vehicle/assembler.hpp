@@ -151,6 +151,28 @@ class Assembler : public Model, public TrackDriven {
     return x;
   }
 
+  // The rest state, zero; on a track every wheelset that carries its load starts on its rails (its
+  // height and roll and their rates those of the rails under it at t = 0, its moving track resting on
+  // the foundation there), so that a run starts in contact.
+  void equilibrium(double V, double* x) const override {
+    for (int i = 0; i < n_states(); ++i) x[i] = 0.0;
+    if (!track_) return;
+    for (size_t n = 0; n < wheelsets_.size(); ++n) {
+      const Loaded& L = loaded_[n];
+      if (!L.on) continue;
+      const int body = wheelsets_[n].body;
+      const RailInput r = rail_input(0.0, V, bodies_[body].cg[0], static_cast<int>(n) + 1);
+      const int cz = coordinate(body, 2), cr = coordinate(body, 3);
+      x[cz] = r.z, x[n_coords_ + cz] = r.vz, x[cr] = r.c, x[n_coords_ + cr] = r.vc;
+      for (int side = 0; side < 2 && L.track >= 0; ++side) {
+        const double s = side == 0 ? 1.0 : -1.0;
+        const double f = r.z + s * L.half * std::sin(r.c), vf = r.vz + s * L.half * std::cos(r.c) * r.vc;
+        double* col = x + L.track + 4 * side;
+        col[0] = col[2] = f, col[1] = col[3] = vf;
+      }
+    }
+  }
+
   void rhs(double t, const double* x, double V, double* dx) const override { evaluate(t, x, V, dx, nullptr); }
 
   // Per wheelset n and wheel L/R: guiding force Y, wheel load Q (the contact source's) and wear number T gamma [N];
