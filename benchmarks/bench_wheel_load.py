@@ -60,8 +60,7 @@ def row(name, core, ti, atol=1e-9):
     return wall / t_end
 
 
-MOVING_TRACK = """track_model = "moving"
-[track]
+MOVING_TRACK = """[track]
 mr = { value = 60.0, unit = "kg" }
 ms = { value = 185.0, unit = "kg" }
 kpad = { value = 1.5e9, unit = "N/m" }
@@ -80,6 +79,7 @@ def freed_car17(directory: Path, moving: bool) -> str:
     name = f"car17-freed-{'moving' if moving else 'rigid'}"
     text = text.replace('name = "car17-vehicle1"', f'name = "{name}"')
     if moving:
+        text = text.replace(f'name = "{name}"', f'name = "{name}"\ntrack_model = "moving"')
         text = text.replace("[[body]]", MOVING_TRACK + "\n[[body]]", 1)
     path = directory / f"{name}.toml"
     path.write_text(text)

@@ -26,11 +26,13 @@ E, NU = 2.1e11, 0.27
 TRACK = {"mr": 60.0, "ms": 185.0, "kpad": 1.5e9, "cpad": 40.0e3, "kbal": 1.6666666666666666e8, "cbal": 67901.23456790124}
 
 
-def description(tmp_path, track_model="rigid", free='["z", "roll"]', extra="", track=None):
-    """The one-wheelset description: carried mass (z only) on two primary springs on the wheelset."""
+def description(tmp_path, track_model="rigid", free='["z", "roll"]', extra="", track=None, track_table=None):
+    """The one-wheelset description: carried mass (z only) on two primary springs on the wheelset; its
+    [track] table (Jenkins et al. 1974's equivalents, as wheelset-vertical's) on the moving track."""
     track = {**TRACK, **(track or {})}
     units = {"mr": "kg", "ms": "kg", "kpad": "N/m", "cpad": "N s/m", "kbal": "N/m", "cbal": "N s/m"}
-    track_table = "\n".join(f'{k} = {{ value = {v!r}, unit = "{units[k]}" }}' for k, v in track.items())
+    rows = "\n".join(f'{k} = {{ value = {v!r}, unit = "{units[k]}" }}' for k, v in track.items())
+    track_table = "[track]\n" + rows if (track_model == "moving" if track_table is None else track_table) else ""
     text = f'''name = "carried-wheelset"
 description = "one wheelset with its carried mass on Hertz normal contact"
 contact = "{TABLE}"
@@ -46,7 +48,6 @@ E = {{ value = {E!r}, unit = "Pa" }}
 nu = {{ value = {NU!r}, unit = "1" }}
 load_limit = {{ value = 10.0, unit = "1" }}
 {extra}
-[track]
 {track_table}
 
 [[body]]
@@ -275,3 +276,13 @@ def test_dytsi_cooperrider_vertical_has_dytsis_normal_force_law():
     dq = 10e-6 * math.cos(delta)
     assert out["d1L_m"] == pytest.approx(q0 + dq, rel=1e-9)
     assert out["Q1L_N"] == pytest.approx(N0 * (1 + dq / q0) ** 1.5 * math.cos(delta), rel=2e-3)
+
+
+def test_a_track_table_on_the_rigid_track_and_an_unknown_wheel_rail_key_are_one_line(tmp_path):
+    """Neither is silently ignored: a [track] table under track_model = "rigid" (e.g. track_model written
+    inside [wheel_rail]), a misspelt key of [wheel_rail]."""
+    with pytest.raises(InputError, match=r":\d+: track: a \[track\] table needs track_model = 'moving'"):
+        Problem.of(str(description(tmp_path, "rigid", track_table=True))).core()
+    path = description(tmp_path, "moving", extra='track_model = "moving"')
+    with pytest.raises(InputError, match=r":\d+: track_model: unknown key \(one of "):
+        Problem.of(str(path)).core()

@@ -104,7 +104,7 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
     c = src.at(y);
     const bool has_roll = std::isfinite(c.roll);
     roll = has_roll ? c.roll : 0.0;
-    const double droll = has_roll ? (src.at(y + h).roll - src.at(y - h).roll) / (2 * h) : 0.0;
+    const double droll = has_roll && !loads ? (src.at(y + h).roll - src.at(y - h).roll) / (2 * h) : 0.0;
     vroll = droll * vy;
   } else {
     const double yl = y - rail->a - 0.5 * rail->g, yr = y - rail->a + 0.5 * rail->g;
@@ -114,7 +114,7 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
     c.right = cr.right;
     const bool has_roll = std::isfinite(cl.roll) && std::isfinite(cr.roll);
     roll = has_roll ? 0.5 * (cl.roll + cr.roll) : 0.0;
-    vroll = has_roll ? 0.5 * ((src.at(yl + h).roll - src.at(yl - h).roll) / (2 * h) * vl +
+    vroll = has_roll && !loads ? 0.5 * ((src.at(yl + h).roll - src.at(yl - h).roll) / (2 * h) * vl +
                               (src.at(yr + h).roll - src.at(yr - h).roll) / (2 * h) * vr)
                      : 0.0;
     vy -= rail->va;  // creepages: velocity relative to the rails

@@ -134,12 +134,14 @@ def simulate(problem, speed, t_end, init, method, dt, output_dt, rtol, atol, out
     amps = {s: {"max_abs": float(summary.max_abs[i]), "max_abs_second_half": float(summary.max_abs_late[i])}
             for i, s in enumerate(plugin.states)}
     if as_json:
-        emit_json({"model": plugin.name, "parameter_set": pset.name, "speed_m_s": speed, "t_end_s": t_end,
-                   "method": method, "points": summary.points, "nfev": summary.nfev, "amplitude": amps,
-                   "final_state": dict(zip(plugin.states, summary.final_state.tolist())),
-                   "outputs_range": summary.ranges, "status": summary.status, "t_last_s": summary.t_last,
-                   "message": summary.message, "liftoffs": summary.liftoff.count,
-                   "derailment_risk": summary.liftoff.message()})
+        doc = {"model": plugin.name, "parameter_set": pset.name, "speed_m_s": speed, "t_end_s": t_end,
+               "method": method, "points": summary.points, "nfev": summary.nfev, "amplitude": amps,
+               "final_state": dict(zip(plugin.states, summary.final_state.tolist())),
+               "outputs_range": summary.ranges, "status": summary.status, "t_last_s": summary.t_last,
+               "message": summary.message}
+        if any(k.startswith("d") and k.endswith("_m") for k in getattr(plugin, "outputs", None) or ()):  # wheels carrying their load
+            doc |= {"liftoffs": summary.liftoff.count, "derailment_risk": summary.liftoff.message()}
+        emit_json(doc)
         if failed:
             sys.exit(1)  # as any error, with the history so far printed and kept
         _derailment_exit(summary)

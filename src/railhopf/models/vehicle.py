@@ -481,9 +481,15 @@ def _wheel_loads(reader: _Reader, doc: Mapping[str, Any], wheel_rail: Mapping[st
     """The normal contact of wheelsets with free z and roll (``[wheel_rail]`` E, nu, load_limit,
     static_approach) and the track under them (``track_model``, ``[track]``); returns the track model."""
     loaded = [b for b in bodies if b.wheelset and "z" in b.free]
+    known = {k for k, *_ in _WHEEL_RAIL + _LINEAR + _NORMAL} | {"law", "gyroscopic"}
+    for key in wheel_rail:
+        if key not in known:
+            raise reader.fail(("wheel_rail",), key, f"unknown key (one of {', '.join(sorted(known))})")
     track_model = doc.get("track_model", "rigid")
     if track_model not in ("rigid", "moving"):
         raise reader.fail((), "track_model", f"{track_model!r} must be 'rigid' or 'moving'")
+    if track_model == "rigid" and "track" in doc:
+        raise reader.fail(("track",), "track", "a [track] table needs track_model = 'moving' (at the top of the file)")
     if not loaded:
         if track_model == "moving":
             raise reader.fail((), "track_model", "'moving' needs wheelsets with free z and roll")

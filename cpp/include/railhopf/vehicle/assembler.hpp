@@ -152,8 +152,8 @@ class Assembler : public Model, public TrackDriven {
   }
 
   // The rest state, zero; on a track every wheelset that carries its load starts on its rails (its
-  // height and roll and their rates those of the rails under it at t = 0, its moving track resting on
-  // the foundation there), so that a run starts in contact.
+  // lateral position, height and roll and their rates those of the rails under it at t = 0, its
+  // moving track resting on the foundation there), so that a run starts in contact.
   void equilibrium(double V, double* x) const override {
     for (int i = 0; i < n_states(); ++i) x[i] = 0.0;
     if (!track_) return;
@@ -162,7 +162,8 @@ class Assembler : public Model, public TrackDriven {
       if (!L.on) continue;
       const int body = wheelsets_[n].body;
       const RailInput r = rail_input(0.0, V, bodies_[body].cg[0], static_cast<int>(n) + 1);
-      const int cz = coordinate(body, 2), cr = coordinate(body, 3);
+      const int cy = coordinate(body, 1), cz = coordinate(body, 2), cr = coordinate(body, 3);
+      if (cy >= 0) x[cy] = r.a, x[n_coords_ + cy] = r.va;  // centred between its rails
       x[cz] = r.z, x[n_coords_ + cz] = r.vz, x[cr] = r.c, x[n_coords_ + cr] = r.vc;
       for (int side = 0; side < 2 && L.track >= 0; ++side) {
         const double s = side == 0 ? 1.0 : -1.0;
@@ -253,8 +254,12 @@ class Assembler : public Model, public TrackDriven {
     Loaded& L = loaded_[n];
     const contact::ContactSource& src = *sources_[ws.source];
     L.surface = KinematicSurface(src);
+    if (!(law.static_approach > 0.0)) L.surface.tabulate_compliance(src, law.E, law.nu);
     const contact::ContactState c = src.at(0.0);
     const contact::WheelContact* wc[2] = {&c.left, &c.right};
+    for (const contact::WheelContact* w : wc)
+      if (!(w->a > 0.0 && w->b > 0.0))
+        throw std::invalid_argument("wheelset " + b.name + ": the contact table has no patch at y = 0");
     for (int side = 0; side < 2; ++side) {
       const double Q0 = law.static_load[side];
       if (!(Q0 > 0.0))
@@ -264,7 +269,7 @@ class Assembler : public Model, public TrackDriven {
         L.d0[side] = law.static_approach;
         L.D[side] = law.static_approach / std::pow(L.N0[side], 2.0 / 3.0);
       } else {
-        L.d0[side] = hertz_compliance(*wc[side], law.E, law.nu) * std::pow(L.N0[side], 2.0 / 3.0);
+        L.d0[side] = L.surface.compliance(side, 0.0) * std::pow(L.N0[side], 2.0 / 3.0);
       }
       const double s = side == 0 ? 1.0 : -1.0;
       const double Ny = -s * L.N0[side] * std::sin(wc[side]->angle);
@@ -318,7 +323,7 @@ class Assembler : public Model, public TrackDriven {
         if (pen) pen[side] = d;
         double N = 0.0;
         if (d > 0.0) {
-          const double D = L.D[side] > 0.0 ? L.D[side] : hertz_compliance(wc, ws.load.E, ws.load.nu);
+          const double D = L.D[side] > 0.0 ? L.D[side] : L.surface.compliance(side, yw[side]);
           N = std::pow(d / D, 1.5);
         }
         if (!(N <= ws.load.load_limit * L.N0[side]))

@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,6 +35,8 @@
 #include "railhopf/model.hpp"
 
 namespace railhopf::vehicle {
+
+inline double hertz_compliance(const contact::WheelContact& w, double E, double nu);
 
 class KinematicSurface {
  public:
@@ -67,6 +70,34 @@ class KinematicSurface {
   }
 
   bool has_roll() const { return has_roll_; }
+
+  // Tabulate Hertz's compliance D(y) of both wheels (hertz_compliance) on the grid, for compliance().
+  void tabulate_compliance(const contact::ContactSource& src, double E, double nu) {
+    for (int side = 0; side < 2; ++side) D_[side].resize(y_.size());
+    for (size_t i = 0; i < y_.size(); ++i) {
+      const contact::ContactState c = src.at(y_[i]);
+      const contact::WheelContact* w[2] = {&c.left, &c.right};
+      for (int side = 0; side < 2; ++side) {
+        try {
+          D_[side][i] = hertz_compliance(*w[side], E, nu);
+        } catch (const ModelDomainError&) {  // no patch there (a spline's overshoot at a contact jump)
+          D_[side][i] = std::numeric_limits<double>::quiet_NaN();
+        }
+      }
+    }
+  }
+  // D [m / N^(2/3)] of wheel `side` (0 left, 1 right) at y, linear between the grid's nodes;
+  // ModelDomainError where the table has no patch.
+  double compliance(int side, double y) const {
+    const double u = std::clamp((y - lo_) / h_, 0.0, static_cast<double>(y_.size() - 1));
+    const size_t i = std::min(static_cast<size_t>(u), y_.size() - 2);
+    const double t = u - static_cast<double>(i);
+    const double D = (1.0 - t) * D_[side][i] + t * D_[side][i + 1];
+    if (!std::isfinite(D))
+      throw ModelDomainError("the contact table has no patch for Hertz's normal contact at y = " +
+                             number_text(y * 1e3) + " mm");
+    return D;
+  }
 
   // z0 [m], its slope [1], phi0 [rad] (the roll the source gives when it has a roll column) and its slope [rad/m] at y.
   void eval(double y, double& z, double& dz, double& phi, double& dphi) const {
@@ -104,7 +135,7 @@ class KinematicSurface {
 
   double lo_ = 0.0, hi_ = 0.0, h_ = 1.0;
   bool has_roll_ = false;
-  std::vector<double> y_, z_, dz_, phi_, dphi_;
+  std::vector<double> y_, z_, dz_, phi_, dphi_, D_[2];
 };
 
 // The normal-contact data of a wheelset with free z and roll.
