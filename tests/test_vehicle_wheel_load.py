@@ -26,11 +26,13 @@ E, NU = 2.1e11, 0.27
 TRACK = {"mr": 60.0, "ms": 185.0, "kpad": 1.5e9, "cpad": 40.0e3, "kbal": 1.6666666666666666e8, "cbal": 67901.23456790124}
 
 
-def description(tmp_path, track_model="rigid", free='["z", "roll"]', extra="", track=None):
-    """The one-wheelset description: carried mass (z only) on two primary springs on the wheelset."""
+def description(tmp_path, track_model="rigid", free='["z", "roll"]', extra="", track=None, track_table=None):
+    """The one-wheelset description: carried mass (z only) on two primary springs on the wheelset; its
+    [track] table (Jenkins et al. 1974's equivalents, as wheelset-vertical's) on the moving track."""
     track = {**TRACK, **(track or {})}
     units = {"mr": "kg", "ms": "kg", "kpad": "N/m", "cpad": "N s/m", "kbal": "N/m", "cbal": "N s/m"}
-    track_table = "\n".join(f'{k} = {{ value = {v!r}, unit = "{units[k]}" }}' for k, v in track.items())
+    rows = "\n".join(f'{k} = {{ value = {v!r}, unit = "{units[k]}" }}' for k, v in track.items())
+    track_table = "[track]\n" + rows if (track_model == "moving" if track_table is None else track_table) else ""
     text = f'''name = "carried-wheelset"
 description = "one wheelset with its carried mass on Hertz normal contact"
 contact = "{TABLE}"
@@ -46,7 +48,6 @@ E = {{ value = {E!r}, unit = "Pa" }}
 nu = {{ value = {NU!r}, unit = "1" }}
 load_limit = {{ value = 10.0, unit = "1" }}
 {extra}
-[track]
 {track_table}
 
 [[body]]
@@ -189,4 +190,99 @@ def test_an_unknown_track_model_is_one_line(tmp_path):
     path = description(tmp_path)
     path.write_text(path.read_text().replace('track_model = "rigid"', 'track_model = "elastic"'))
     with pytest.raises(InputError, match=r":\d+: track_model: 'elastic' must be 'rigid' or 'moving'"):
+        Problem.of(str(path)).core()
+
+
+@pytest.mark.slow  # 4.5 s: 12.5 s of track at 80 m/s
+def test_wheel_load_rms_on_the_german_high_track_equals_the_linear_integral(tmp_path):
+    """On the moving track: the simulated wheel-load standard deviation over the German high track's
+    level at 80 m/s against the integral of |H|^2 S over the band, H from the kernel's Jacobian and input
+    matrices and the wheel load's row d Q / dx (linear_response_rms), within 5 %."""
+    from railhopf.analysis import linear_response_rms
+    from railhopf.track import COMPONENTS, synthesize
+
+    problem, speed, length = Problem.of(str(description(tmp_path, "moving"))), 80.0, 500.0
+    cf = linear_response_rms(problem, speed=speed, spectrum="german-high", wavelengths=(1.0, 100.0), output="Q1L_N",
+                             component="level")["rms"]
+    m = problem.core()
+    tr = synthesize("german-high", length, seed=3)
+    level = tr.level[:-1]
+    # Periodic: the second pass is the steady response; shifted to start at the vehicle's rest level (a
+    # constant level moves nothing but the rest position).
+    twice = np.concatenate([level, level, level[:1]]) - level[0]
+    m.set_track(_core.TrackInput(0.0, tr.uniform_step(), *[twice if c == "level" else 0 * twice for c in COMPONENTS]))
+    T = 2 * length / speed
+    times = np.linspace(T - length / speed, T, 40001)
+    sol = _core.integrate(m, speed, 0.0, np.zeros(m.n_states), T,
+                          solver=_core.Solver(rtol=1e-8, atol=1e-12), save_at=_core.SaveAt(t=times))
+    assert sol.status == "success", sol.message
+    q = np.asarray(m.outputs(sol.t, sol.x, speed))[:, list(m.output_names).index("Q1L_N")]
+    share = (MC + MW) * G / 2
+    assert 0.3 * share < cf < 0.6 * share
+    assert float(np.std(q[:-1])) == pytest.approx(cf, rel=0.05)
+
+
+def test_liftoff_watch_finds_each_loss_of_contact_across_pieces():
+    from railhopf.analysis.simulate import LiftOffWatch
+
+    t = np.linspace(0.0, 2.0, 2001)
+    d = np.cos(2 * np.pi * t) * 1e-5  # off on (0.25, 0.75) and (1.25, 1.75) s
+    watch = LiftOffWatch(speed_m_s=40.0, limit_s=0.4)
+    for piece in np.array_split(np.arange(t.size), 7):  # pieces that cut through the intervals
+        watch.add(t[piece], {"d1L_m": d[piece], "Q1L_N": d[piece]})
+    assert watch.count == 2
+    wheel, start, duration, position = watch.risk
+    assert wheel == "1L" and start == pytest.approx(0.25, abs=1e-6) and duration == pytest.approx(0.5, abs=1e-6)
+    assert position == pytest.approx(40.0 * 0.25, abs=1e-4)
+    assert LiftOffWatch(40.0, limit_s=0.6).risk is None
+
+
+def test_a_long_lift_off_in_simulate_is_a_derailment_risk_with_time_and_position(tmp_path):
+    """The wheelset dropped from 0.5 mm above its rest: in the air for sqrt(2 h / a), a = 2 Q0 / Mw (the
+    preloads; the primary springs' change aside), 3.8 ms; a limit of 2 ms makes it a risk, exit 4."""
+    from click.testing import CliRunner
+
+    from railhopf.cli import main
+
+    path = description(tmp_path)
+    r = CliRunner().invoke(main, ["simulate", "--model", str(path), "--speed", "50", "--t-end", "0.05", "--init",
+                                  "z_w1=0.0005", "--liftoff-limit", "0.002", "--json"])
+    assert r.exit_code == 4, r.output
+    line = r.stderr.strip().splitlines()[-1]
+    assert line.startswith("derailment risk: wheel 1L lifted off for more than 2 ms (") and "from t = 0 s, 0 m" in line
+    air = float(line.split("(")[1].split(" ms")[0]) * 1e-3
+    assert air == pytest.approx(math.sqrt(2 * 0.0005 / (2 * (MC + MW) * G / 2 / MW)), rel=0.1)
+    r = CliRunner().invoke(main, ["simulate", "--model", str(path), "--speed", "50", "--t-end", "0.05", "--init",
+                                  "z_w1=0.0005", "--liftoff-limit", "0.02", "--json"])
+    assert r.exit_code == 0, r.output
+
+
+def test_dytsi_cooperrider_vertical_has_dytsis_normal_force_law():
+    """DYTSI's N = N0 (1 + dq / q0)^(3/2) (WheelSetComponent.cpp:1077) with q0 the RSGEO table's static
+    penetration at y = 0: the wheelset pressed 10 um down adds dq = 10 um cos(delta) on both wheels."""
+    from railhopf.models.vehicle import shipped_descriptions
+
+    path = next(p for p in shipped_descriptions() if p.stem == "dytsi-cooperrider-vertical")
+    problem = Problem.of(str(path))
+    check = vehicle_check(problem)
+    q0 = problem.values["static_approach"]
+    assert q0 == pytest.approx(7.01077e-05) and check.penetrations_m == pytest.approx(np.full((4, 2), q0), rel=1e-12)
+    core, names = problem.core(), list(problem.plugin.states)
+    x = np.zeros(core.n_states)
+    x[names.index("z_w1")] = -10e-6
+    out = dict(zip(core.output_names, np.asarray(core.outputs(np.zeros(1), x[None, :], 1.0))[0]))
+    delta = contact_source(problem.plugin.vehicle.contact).at(0.0)["delta_left_rad"]
+    N0 = check.wheel_loads_n[0, 0] / math.cos(delta)
+    dq = 10e-6 * math.cos(delta)
+    assert out["d1L_m"] == pytest.approx(q0 + dq, rel=1e-9)
+    assert out["Q1L_N"] == pytest.approx(N0 * (1 + dq / q0) ** 1.5 * math.cos(delta), rel=2e-3)
+
+
+def test_a_track_table_on_the_rigid_track_and_an_unknown_wheel_rail_key_are_one_line(tmp_path):
+    """Neither is silently ignored: a [track] table under track_model = "rigid" (e.g. track_model written
+    inside [wheel_rail]), a misspelt key of [wheel_rail]."""
+    with pytest.raises(InputError, match=r":\d+: track: a \[track\] table needs track_model = 'moving'"):
+        Problem.of(str(description(tmp_path, "rigid", track_table=True))).core()
+    path = description(tmp_path, "moving", extra='track_model = "moving"')
+    with pytest.raises(InputError, match=r":\d+: track_model: unknown key \(one of "):
         Problem.of(str(path)).core()

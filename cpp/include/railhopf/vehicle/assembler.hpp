@@ -212,11 +212,11 @@ class Assembler : public Model, public TrackDriven {
   void rhs(double t, const double* x, double V, double* dx) const override { evaluate(t, x, V, dx, nullptr); }
 
   // The zero state (the coordinates are measured from the static equilibrium on the ideal track). With a
-  // track, each wheelset on its wheels on the rigid track starts where its rails are at t = 0: centred
-  // on their alignment, at their level and cross level (and the rates), raised and rolled by the contact
-  // geometry there (the kinematic surface of loaded_forces), and the suspended bodies where their
-  // elements' forces balance on those wheelsets (linear stiffness), so that a run starts at the static
-  // penetrations and wheel loads, as wheelset_vertical.hpp does.
+  // track, each wheelset that carries its load starts where its rails are at t = 0: centred on their
+  // alignment, at their level and cross level (and the rates), raised and rolled by the contact
+  // geometry there (the kinematic surface of loaded_forces), its moving track resting on the
+  // foundation there; and the suspended bodies where their elements' forces balance on those
+  // wheelsets (linear stiffness), so that a run starts at the static penetrations and wheel loads.
   void equilibrium(double V, double* x) const override {
     for (int i = 0; i < n_states(); ++i) x[i] = 0.0;
     if (!track_) return;
@@ -248,11 +248,11 @@ class Assembler : public Model, public TrackDriven {
 
  private:
   // The loaded wheelsets of the start state on a track (equilibrium): y, z, roll and their rates from the
-  // rails at t = 0 and the kinematic surface there.
+  // rails at t = 0 and the kinematic surface there, and their moving track's rails and sleepers.
   void place_wheelsets_on_rails(double V, double* x) const {
     for (size_t n = 0; n < wheelsets_.size(); ++n) {
       const Loaded& L = loaded_[n];
-      if (!L.on || L.track >= 0) continue;
+      if (!L.on) continue;
       const int b = wheelsets_[n].body, y = coord_[6 * b + 1], z = coord_[6 * b + 2], roll = coord_[6 * b + 3];
       const RailInput r = rail_input(0.0, V, bodies_[b].cg[0], static_cast<int>(n) + 1);
       double z0 = 0.0, phi0 = 0.0;
@@ -265,6 +265,12 @@ class Assembler : public Model, public TrackDriven {
       if (y >= 0) x[y] = r.a, x[n_coords_ + y] = r.va;
       x[z] = r.z + z0, x[n_coords_ + z] = r.vz;
       x[roll] = std::sin(r.c) + phi0, x[n_coords_ + roll] = std::cos(r.c) * r.vc;
+      for (int side = 0; side < 2 && L.track >= 0; ++side) {  // the rail and sleeper on the foundation
+        const double s = side == 0 ? 1.0 : -1.0;
+        const double f = r.z + s * L.half * std::sin(r.c), vf = r.vz + s * L.half * std::cos(r.c) * r.vc;
+        double* col = x + L.track + 4 * side;
+        col[0] = col[2] = f, col[1] = col[3] = vf;
+      }
     }
   }
 
@@ -352,8 +358,12 @@ class Assembler : public Model, public TrackDriven {
     Loaded& L = loaded_[n];
     const contact::ContactSource& src = *sources_[ws.source];
     L.surface = KinematicSurface(src);
+    if (!(law.static_approach > 0.0)) L.surface.tabulate_compliance(src, law.E, law.nu);
     const contact::ContactState c = src.at(0.0);
     const contact::WheelContact* wc[2] = {&c.left, &c.right};
+    for (const contact::WheelContact* w : wc)
+      if (!(w->a > 0.0 && w->b > 0.0))
+        throw std::invalid_argument("wheelset " + b.name + ": the contact table has no patch at y = 0");
     for (int side = 0; side < 2; ++side) {
       const double Q0 = law.static_load[side];
       if (!(Q0 > 0.0))
@@ -363,7 +373,7 @@ class Assembler : public Model, public TrackDriven {
         L.d0[side] = law.static_approach;
         L.D[side] = law.static_approach / std::pow(L.N0[side], 2.0 / 3.0);
       } else {
-        L.d0[side] = hertz_compliance(*wc[side], law.E, law.nu) * std::pow(L.N0[side], 2.0 / 3.0);
+        L.d0[side] = L.surface.compliance(side, 0.0) * std::pow(L.N0[side], 2.0 / 3.0);
       }
       const double s = side == 0 ? 1.0 : -1.0;
       const double Ny = -s * L.N0[side] * std::sin(wc[side]->angle);
@@ -417,7 +427,7 @@ class Assembler : public Model, public TrackDriven {
         if (pen) pen[side] = d;
         double N = 0.0;
         if (d > 0.0) {
-          const double D = L.D[side] > 0.0 ? L.D[side] : hertz_compliance(wc, ws.load.E, ws.load.nu);
+          const double D = L.D[side] > 0.0 ? L.D[side] : L.surface.compliance(side, yw[side]);
           N = std::pow(d / D, 1.5);
         }
         if (!(N <= ws.load.load_limit * L.N0[side]))
