@@ -1,5 +1,6 @@
 """Write the vehicle descriptions of the hand-written models (data/vehicles/cooperrider-description.toml,
-srt6-description.toml, car17-vehicle1.toml, car17-vehicle2.toml) from their parameter sets, each value citing the set's
+srt6-description.toml, car17-vehicle1.toml, car17-vehicle2.toml, car50-vehicle1.toml, car50-vehicle2.toml) from their
+parameter sets, each value citing the set's
 source. Run from the repository root: ``python tools/write_vehicle_descriptions.py``. The
 descriptions are data: this script only spares transcribing the same numbers twice by hand.
 """
@@ -178,6 +179,89 @@ def car17(pset: str, variant: bool = False) -> str:
             w.element(f"anti_roll_bar_{m}", "anti_roll_bar", "car", f"frame{m}")
     return "\n".join(w.lines) + "\n"
 
+#: car50's rotary arms (seed 004 gives their mass and inertia, not their geometry): the arm's length from its
+#: pivot on the frame to the axle box [m], and the radial stiffness of the axle-box node joining the arm to the
+#: axle [N/m]; both assumed, labelled so in the descriptions.
+ARM_LENGTH, NODE_STIFFNESS = 0.5, 5.0e7
+ARM = {"vehicle1": (48.2, [0.7, 2.8, 2.6]), "vehicle2": (66.7, [0.3, 2.0, 2.0])}  # M_zb [kg], I_zb [kg m^2]
+
+
+def car50(pset: str) -> str:
+    """The car17 paper's 50-DOF vehicle: car17's bodies, geometry and suspension, the car body and frames in six
+    coordinates, the wheelsets in y, z, roll and yaw on Hertz normal contact, eight rotary arms pivoting on the frames."""
+    v, s, doc = _load("car17", pset)
+    r0 = 0.43 if pset == "vehicle1" else 0.46
+    vehicle = "VEHICLE 1" if pset == "vehicle1" else "VEHICLE 2"
+    lc, lb, dp, ds, dd = v["lc"], v["lb"], v["dp"], v["ds"], v["dd"]
+    zb = r0 + v["hbp"]
+    zs = zb + v["hbs"]
+    zc = zs + v["hcs"]
+    geo = f"car17 parameter set {pset}: lc, lb, dp, ds, dd, hcs, hbs, hbp; axle at r0 = {r0} m (the contact table's)"
+    table2 = f"car17 paper, Table 2 ({vehicle})"
+    arm_geo = (f"assumed: the arm {ARM_LENGTH} m long from its pivot on the frame (inboard, at axle height) to its "
+               "axle box, its centre of gravity at the axle box; the car17 paper gives no arm geometry")
+    w = Writer()
+    w.add(f"# car50 {pset}: the car17 paper's 50-DOF SIMPACK vehicle ({vehicle}) as a vehicle description: car body,",
+          "# two frames, four wheelsets, eight rotary arms (docs/models/car50.md); car17's masses, geometry and",
+          "# suspension; written by tools/write_vehicle_descriptions.py.",
+          f'name = "car50-{pset}"',
+          f'description = "car50 {pset}: the car17 paper\'s 50-DOF vehicle ({vehicle}), car body and frames in six '
+          'coordinates, eight axle-box rotary arms in pitch, four wheelsets in y, z, roll and yaw on Hertz normal contact"')
+    w.add(f'contact = "{doc["contact"]}"')
+    w.wheel_rail(v, s, False)
+    w.add(f"E = {_entry(2.1e11, 'Pa', 'steel (as the wheelset-vertical set jenkins1974)')}",
+          f"nu = {_entry(0.27, '1', 'steel, consistent with G = 82.677 GPa of the contact tables')}",
+          f"load_limit = {_entry(10.0, '1', 'assumed: far above the largest dynamic wheel load (EN 14363, 170 kN: 2.8 static loads)')}")
+    six = ["x", "y", "z", "roll", "pitch", "yaw"]
+    car_points = {}
+    for m, x in ((1, lc), (2, -lc)):
+        car_points |= {f"s{m}l": [x, ds, zs], f"s{m}r": [x, -ds, zs], f"d{m}l": [x, dd, zs], f"d{m}r": [x, -dd, zs]}
+    w.body("body", "car", (v["Mc"], s["Mc"]), ([v["Icx"], v["Icy"], v["Icz"]], s["Icx"]), [0.0, 0.0, zc],
+           six, car_points, geo)
+    axles = ((1, lc + lb, 1.0), (2, lc - lb, -1.0), (3, -lc + lb, 1.0), (4, -lc - lb, -1.0))
+    for m, x in ((1, lc), (2, -lc)):
+        pts = {f"s{lr}": [x, sy, zs] for lr, sy in (("l", ds), ("r", -ds))}
+        pts |= {f"d{lr}": [x, sy, zs] for lr, sy in (("l", dd), ("r", -dd))}
+        for n, xa, t in axles[2 * m - 2:2 * m]:
+            for lr, y in (("l", dp), ("r", -dp)):
+                pts |= {f"p{n}{lr}": [xa, y, r0], f"a{n}{lr}": [xa - t * ARM_LENGTH, y, r0]}
+        w.body("body", f"frame{m}", (v["Mb"], s["Mb"]), ([v["Ibx"], v["Iby"], v["Ibz"]], s["Ibx"]), [x, 0.0, zb],
+               six, pts, geo)
+    mass, inertia = ARM[pset]
+    for n, xa, _ in axles:
+        m = (n + 1) // 2
+        for lr, y in (("l", dp), ("r", -dp)):
+            w.add("", "[[link]]", f'name = "arm{n}{lr}"', f'parent = "frame{m}"', f'pivot = "a{n}{lr}"', 'axis = "y"',
+                  f"mass = {_entry(mass, 'kg', table2 + ': M_zb, rotary arm with its axle box')}",
+                  f"inertia = {_entry(inertia, 'kg m^2', table2 + ': I_zbx, I_zby, I_zbz')}",
+                  f"cg = {_entry([xa, y, r0], 'm', arm_geo)}", "[link.points]", f"box = {_entry([xa, y, r0], 'm')}")
+    for n, xa, _ in axles:
+        w.body("wheelset", f"w{n}", (v["Mw"], s["Mw"]), ([v["Iwz"], v["Iwy"], v["Iwz"]],
+               s["Iwz"] + "; roll inertia I_wx = I_wz, as Table 2 gives them"),
+               [xa, 0.0, r0], ["y", "z", "roll", "yaw"], {"left": [xa, dp, r0], "right": [xa, -dp, r0]}, geo,
+               (f"radius = {_entry(r0, 'm', 'the contact table ' + doc['contact'])}",
+                f"half_gauge = {_entry(0.75, 'm', 'nominal half distance of the contact points')}"))
+    w.group("axle_box", "spring-damper", {"kx": (v["Kpx"], "N/m", s["Kpx"] + " (car17's primary kx, at the node)"),
+            "ky": (v["Kpy"], "N/m", s["Kpy"] + " (car17's primary ky, at the node)"),
+            "kz": (NODE_STIFFNESS, "N/m", "assumed: radial stiffness of a rotary arm's axle-box node")})
+    w.group("primary", "spring-damper", {"kz": (v["Kpz"], "N/m", s["Kpz"]), "cz": (v["Cpz"], "N s/m", s["Cpz"])})
+    w.group("secondary", "spring-damper", {"kx": (v["Ksx"], "N/m", s["Ksx"]), "ky": (v["Ksy"], "N/m", s["Ksy"]),
+            "kz": (v["Ksz"], "N/m", s["Ksz"]), "cy": (v["Csy"], "N s/m", s["Csy"]),
+            "cz": (v["Csz"], "N s/m", s["Csz"])})
+    w.group("yaw_damper", "series", {"k": (v["kd"], "N/m", s["kd"]), "F0": (v["F0"], "N", s["F0"]),
+            "v0": (v["c0"], "m/s", s["c0"]), "c2": (v["c2"], "N s/m", s["c2"])})
+    for n in (1, 2, 3, 4):
+        m = (n + 1) // 2
+        for side, lr in (("left", "l"), ("right", "r")):
+            w.element(f"axle_box_{n}{lr}", "axle_box", f"w{n}.{side}", f"arm{n}{lr}.box")
+            w.element(f"primary_{n}{lr}", "primary", f"arm{n}{lr}.box", f"frame{m}.p{n}{lr}")
+    for m in (1, 2):
+        for lr in "lr":
+            w.element(f"secondary_{m}{lr}", "secondary", f"car.s{m}{lr}", f"frame{m}.s{lr}")
+        for lr in "rl":
+            w.element(f"yaw_damper_{m}{lr}", "yaw_damper", f"car.d{m}{lr}", f"frame{m}.d{lr}", "x")
+    return "\n".join(w.lines) + "\n"
+
 
 def srt6() -> str:
     v, s, doc = _load("srt6", "srt")
@@ -245,10 +329,11 @@ DYTSI_XML = {"r0": (0.425, 22), "h1": (0.0762, 23), "h2": (1.5584, 24), "a": (0.
              "D6": (166669.0, 51)}
 
 
-def dytsi() -> str:
+def dytsi(vertical: bool = False) -> str:
     """DYTSI's Cooperrider car with DYTSI's own degrees of freedom (bodies in y, z, roll, pitch, yaw;
-    wheelsets in y and yaw, their z and roll held until a normal contact model exists; free spin), its
-    yaw spring in parallel with its damper, gravity; every value and point cites DYTSI's file and line."""
+    wheelsets in y and yaw, their z and roll held, or with ``vertical`` free on DYTSI's normal contact
+    N0 (1 + dq / q0)^(3/2); free spin), its yaw spring in parallel with its damper, gravity; every value
+    and point cites DYTSI's file and line."""
     x = {k: v for k, (v, _) in DYTSI_XML.items()}
 
     def xml(*keys: str) -> str:
@@ -258,19 +343,25 @@ def dytsi() -> str:
     zb, zc = r0 + x["h1"], r0 + x["h1"] + x["h2"]  # frame and car body centres (CPP:338-339, CPP:323)
     free = ["y", "z", "roll", "pitch", "yaw"]
     w = Writer()
+    held = ("# rotation (spin = 2). DYTSI's wheelsets also move in z and roll on an elastic normal contact:",
+            "# they are held here (dytsi-cooperrider-vertical.toml frees them). The yaw spring k6 acts in parallel",
+            "# with the yaw damper")
+    loaded = ("# rotation (spin = 2), and in z and roll on DYTSI's elastic normal contact N = N0 (1 + dq / q0)^(3/2)",
+              "# (src/GeneralModel/WheelSetComponent.cpp:1077 @8c3d600), q0 the static penetration of DYTSI's RSGEO",
+              "# table at y = 0. The yaw spring k6 acts in parallel with the yaw damper")
     w.add("# The Cooperrider full car of DYTSI (D. Bigoni, DTU; github.com/daniele-bigoni/dytsi) with DYTSI's own",
           "# degrees of freedom: car body and frames in y, z, roll, pitch, yaw; wheelsets in y and yaw and their",
-          "# rotation (spin = 2). DYTSI's wheelsets also move in z and roll on an elastic normal contact, which the",
-          "# kernel does not have yet: they are held here. The yaw spring k6 acts in parallel with the yaw damper",
-          "# D6 (CPP:449-462: two links between the same points). Every value cites DYTSI's file and line:",
+          *(loaded if vertical else held)[:-1], (loaded if vertical else held)[-1] +
+          " D6 (CPP:449-462: two links between the same points). Every value cites DYTSI's file and line:",
           "#   XML = input/InputFiles/inputBifurcation-Cooperrider-straight.xml @d66cf61a3a6a7669d82542f96c8d3e2a3889e3cb",
           "#   CPP = src/Models/CooperriderOrthogonalModel.cpp @303a11153a456b41fee68b4b58246c3b14685af6",
           "# Points: DYTSI gives each connection point relative to the centre of its body; here they are",
           f"# absolute, the axles at r0 = {r0} m, the frames' centres r0 + h1, the car body's r0 + h1 + h2 (CPP:323, 338-339).",
           "# Written by tools/write_vehicle_descriptions.py.",
-          'name = "dytsi-cooperrider"',
+          f'name = "dytsi-cooperrider{"-vertical" if vertical else ""}"',
           'description = "DYTSI\'s Cooperrider car (Bigoni, DTU) with its own degrees of freedom: bodies in y, z, roll, '
-          'pitch, yaw; wheelsets in y, yaw and spin (z and roll held)"',
+          'pitch, yaw; wheelsets in y, ' + ('z, roll, yaw and spin on its normal contact N0 (1 + dq/q0)^(3/2)"' if vertical
+                                           else 'yaw and spin (z and roll held)"'),
           'contact = "S1002_UIC60_1in40_rsgeo_dytsi_r0425.dat"',
           'gravity = { value = 9.81, unit = "m/s^2", source = "DYTSI CPP:45 @303a111 (g)" }',
           "", "[wheel_rail]",
@@ -279,6 +370,13 @@ def dytsi() -> str:
           f'creep = {_entry("she", "1", "DYTSI src/GeneralModel/WheelSetComponent.cpp @303a111 (SHE: Shen-Hedrick-Elkins)")}',
           f'spin = {_entry(2, "1", "DYTSI: the wheelsets rotate freely (their pitch degree of freedom)")}',
           "gyroscopic = true")
+    if vertical:
+        w.add(f'E = {_entry(2.1e11, "Pa", "DYTSI CPP:631 @303a111 (E of G = E / (2 (1 - nu)))")}',
+              f'nu = {_entry(0.27, "1", "DYTSI CPP:631 @303a111")}',
+              f'load_limit = {_entry(10.0, "1", "assumed: DYTSI has no limit; beyond 10 static loads the contact yields")}',
+              "static_approach = " + _entry(7.01077e-05, "m", "DYTSI input/RSGEO/1o40/RSGEO.dat @d66cf61, column "
+                                            "Penetration (RSG_qN of WheelSetComponent.cpp:1076) at y = 0 (railhopf "
+                                            "data/contact/S1002_UIC60_1in40_rsgeo_dytsi_r0425.dat)"))
     lat, lat_f = a + x["l1"] + x["l2"] + x["l3"], a + x["l1"] + x["l2"]
     yaw_y = a + x["l1"] + x["l2"] + x["l3"] / 2
     car, frames = {}, {1: {}, 2: {}}
@@ -307,7 +405,8 @@ def dytsi() -> str:
         pts = {f"lat{lr}": [xw, sy * a, r0] for lr, sy in (("l", 1.0), ("r", -1.0))}  # CPP:714
         pts |= {f"s1{lr}": [xw, sy * x["s1"], r0] for lr, sy in (("l", 1.0), ("r", -1.0))}  # CPP:750, 789
         w.body("wheelset", f"w{n}", (1022.0, "DYTSI CPP:625 @303a111"),
-               ([678.0, 80.0, 678.0], "DYTSI CPP:626-628 @303a111 (Ix, Iy, Iz)"), [xw, 0.0, r0], ["y", "yaw"], pts,
+               ([678.0, 80.0, 678.0], "DYTSI CPP:626-628 @303a111 (Ix, Iy, Iz)"), [xw, 0.0, r0],
+               ["y", "z", "roll", "yaw"] if vertical else ["y", "yaw"], pts,
                xml("u1", "u2", "r0") + "; CPP:647 (wheelsets at +-u2 from the frame centre)",
                (f"radius = {_entry(r0, 'm', xml('r0'))}", f"half_gauge = {_entry(a, 'm', xml('a'))}"))
     w.group("primary_lateral", "spring-damper", {"ky": (x["k1"], "N/m", xml("k1") + ", CPP:715"),
@@ -346,6 +445,9 @@ def main() -> int:
         (out / f"car17-{pset}.toml").write_text(car17(pset))
     (out / "car17-vehicle1-arb.toml").write_text(car17("vehicle1", variant=True))
     (out / "dytsi-cooperrider.toml").write_text(dytsi())
+    (out / "dytsi-cooperrider-vertical.toml").write_text(dytsi(vertical=True))
+    for pset in ("vehicle1", "vehicle2"):
+        (out / f"car50-{pset}.toml").write_text(car50(pset))
     return 0
 
 

@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,6 +35,11 @@ railhopf::vehicle::Body body_of(const py::dict& d) {
   if (free.size() != 6) throw py::value_error("body " + b.name + ": free needs 6 flags");
   for (int i = 0; i < 6; ++i) b.free[i] = free[i];
   b.wheelset = d["wheelset"].cast<int>();
+  if (d.contains("parent")) {  // a link (docs/vehicles.md, "Links")
+    b.parent = d["parent"].cast<int>();
+    b.pivot = vec3(d["pivot"]);
+    b.axis = d["axis"].cast<int>();
+  }
   return b;
 }
 
@@ -64,7 +70,7 @@ void register_vehicle(py::module_& m) {
   cls.attr("takes_track") = true;
   cls.def(py::init([](const py::list& bodies, const py::list& wheelsets, const py::list& elements,
                        const py::dict& wheel_rail, std::vector<std::shared_ptr<railhopf::contact::ContactSource>> src,
-                       const py::list& accelerations) {
+                       const py::list& accelerations, double bogie_mass) {
              std::vector<railhopf::vehicle::AccelerationOutput> acc;
              for (const auto& h : accelerations) {
                const auto d = h.cast<py::dict>();
@@ -85,6 +91,14 @@ void register_vehicle(py::module_& m) {
                  ws.law.f = {d["f11"].cast<double>(), d["f12"].cast<double>(), d["f22"].cast<double>(),
                              d["f33"].cast<double>()};
                }
+               if (d.contains("static_load")) {  // z and roll free: its wheels' normal contact
+                 const auto Q0 = d["static_load"].cast<std::vector<double>>();
+                 if (Q0.size() != 2) throw py::value_error("static_load needs the left and right wheel loads");
+                 ws.load.static_load[0] = Q0[0], ws.load.static_load[1] = Q0[1];
+                 ws.load.E = d["E"].cast<double>(), ws.load.nu = d["nu"].cast<double>();
+                 ws.load.static_approach = d["static_approach"].cast<double>();
+                 ws.load.load_limit = d["load_limit"].cast<double>();
+               }
                w.push_back(ws);
              }
              std::vector<railhopf::vehicle::Element> e;
@@ -95,18 +109,34 @@ void register_vehicle(py::module_& m) {
              wr.creep = railhopf::creep::law_of(wheel_rail["creep"].cast<double>());
              wr.spin = wheel_rail["spin"].cast<double>();
              wr.gyroscopic = wheel_rail["gyroscopic"].cast<bool>();
+             if (wheel_rail.contains("track")) {  // the moving track's vertical column under each wheel
+               const auto t = wheel_rail["track"].cast<py::dict>();
+               wr.moving_track = true;
+               wr.track.rail_mass = t["mr"].cast<double>(), wr.track.sleeper_mass = t["ms"].cast<double>();
+               wr.track.pad_stiffness = t["kpad"].cast<double>(), wr.track.pad_damping = t["cpad"].cast<double>();
+               wr.track.ballast_stiffness = t["kbal"].cast<double>();
+               wr.track.ballast_damping = t["cbal"].cast<double>();
+             }
              std::vector<std::shared_ptr<const railhopf::contact::ContactSource>> sources(src.begin(), src.end());
              try {
-               return std::make_shared<Assembler>(std::move(b), std::move(w), std::move(e), wr, std::move(sources),
-                                                  std::move(acc));
+               auto model = std::make_shared<Assembler>(std::move(b), std::move(w), std::move(e), wr,
+                                                        std::move(sources), std::move(acc));
+               model->bogie_mass = bogie_mass;
+               return model;
              } catch (const std::invalid_argument& ex) {
                throw railhopf::ModelDomainError(std::string("vehicle: ") + ex.what());
              }
            }),
            py::arg("bodies"), py::arg("wheelsets"), py::arg("elements"), py::arg("wheel_rail"), py::arg("sources"),
-           py::arg("accelerations") = py::list())
+           py::arg("accelerations") = py::list(), py::arg("bogie_mass") = std::numeric_limits<double>::quiet_NaN())
+      .def_readonly("bogie_mass", &Assembler::bogie_mass,
+                    "Mass of one bogie, its frame, links and wheelsets [kg] (EN 14363's m_b; NaN: no frame).")
       .def_property_readonly("n_coordinates", &Assembler::n_coordinates)
       .def_property_readonly("n_internal", &Assembler::n_internal)
+      .def("static_approaches", &Assembler::static_approaches, py::arg("wheelset"),
+           "Penetrations [m] of the left and right wheel of a wheelset at their static loads (0, 0: z and roll held).")
+      .def("carries_load", &Assembler::carries_load, py::arg("wheelset"),
+           "Whether the wheelset's z and roll are free (its wheels on their normal contact).")
       .def_property_readonly("r0", &Assembler::centred_rolling_radius, "Centred rolling radius of the first wheelset [m].")
       .def(
           "element_forces",
@@ -116,7 +146,24 @@ void register_vehicle(py::module_& m) {
           },
           py::arg("positions"), py::arg("rates"),
           "Generalised forces [N, N m] of the elements on every body's x y z roll pitch yaw at the given positions "
-          "and rates (6 per body); series elements act as their dampers alone.")
+          "and rates (6 per body; a link's rotation relative to its parent in slot 3 + axis); series elements act as "
+          "their dampers alone.")
+      .def(
+          "mass_matrix",
+          [](const Assembler& self) {
+            const auto M = self.mass_matrix();
+            const auto n = static_cast<py::ssize_t>(6 * self.bodies().size());
+            return py::array_t<double>({n, n}, M.data());
+          },
+          "The mass matrix [kg, kg m, kg m^2] in the coordinates of element_forces (6 per body; a link's rotation "
+          "in slot 3 + axis, its other rows and columns zero).")
+      .def(
+          "gravity_forces",
+          [](const Assembler& self, double g) {
+            const auto Q = self.gravity_forces(g);
+            return py::array_t<double>(static_cast<py::ssize_t>(Q.size()), Q.data());
+          },
+          py::arg("g"), "Generalised gravity forces [N, N m] in the coordinates of element_forces.")
       .def(
           "set_track",
           [](Assembler& self, std::shared_ptr<railhopf::TrackInput> track) {

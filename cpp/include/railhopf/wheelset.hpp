@@ -18,6 +18,7 @@
 
 #include "railhopf/contact/source.hpp"
 #include "railhopf/creep/laws.hpp"
+#include "railhopf/normal_contact.hpp"
 #include "railhopf/track.hpp"
 
 namespace railhopf {
@@ -73,6 +74,14 @@ inline double centred_radius(const contact::ContactSource& src) {
   return 0.5 * (c.left.radius + c.right.radius);
 }
 
+// The normal loads of a wheelset whose vertical and roll motion is free (railhopf/vehicle/wheel_load.hpp):
+// each wheel's normal force [N] from its penetration, and the wheelset's roll rate relative to the
+// rails [rad/s] (the state's, not the contact geometry's).
+struct WheelLoads {
+  double N[2] = {0.0, 0.0};  // left, right
+  double roll_rate = 0.0;
+};
+
 // The creep patch of a wheel's contact (its ellipse, load and Kalker coefficients).
 inline creep::Patch patch(const contact::WheelContact& w, double G, double mu) {
   return {w.a, w.b, w.normal_force, mu, G, w.c11, w.c22, w.c23, w.c33};
@@ -92,9 +101,14 @@ inline creep::Patch patch(const contact::WheelContact& w, double G, double mu) {
 // are then absolute (the track's cross level c added), and the resultant lateral force is turned
 // from the rolled track plane to the level frame: Fy - (Q_l + Q_r) sin c (the wheel forces Y, Q
 // stay in the track plane). Without rail the equations are the ideal track's, unchanged.
+//
+// loads (optional): the wheels' normal forces from their penetrations and the relative roll rate;
+// each patch is carried to its load (contact::scale_patch: semi-axes as N^(1/3)) and a wheel without
+// load (lifted off) has no creep forces.
 inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double r0, double V, double y, double vy,
                                       double psi, double vpsi, double G, double mu, creep::Law law,
-                                      Spin mode = Spin::held, double spin = 0.0, const RailInput* rail = nullptr) {
+                                      Spin mode = Spin::held, double spin = 0.0, const RailInput* rail = nullptr,
+                                      const WheelLoads* loads = nullptr) {
   const double h = 1e-6;  // roll derivative by central differences of the (C2) source
   contact::ContactState c;
   double roll, vroll;
@@ -102,7 +116,7 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
     c = src.at(y);
     const bool has_roll = std::isfinite(c.roll);
     roll = has_roll ? c.roll : 0.0;
-    const double droll = has_roll ? (src.at(y + h).roll - src.at(y - h).roll) / (2 * h) : 0.0;
+    const double droll = has_roll && !loads ? (src.at(y + h).roll - src.at(y - h).roll) / (2 * h) : 0.0;
     vroll = droll * vy;
   } else {
     const double yl = y - rail->a - 0.5 * rail->g, yr = y - rail->a + 0.5 * rail->g;
@@ -114,11 +128,12 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
     c.right_patch = cr.right_patch;
     const bool has_roll = std::isfinite(cl.roll) && std::isfinite(cr.roll);
     roll = has_roll ? 0.5 * (cl.roll + cr.roll) : 0.0;
-    vroll = has_roll ? 0.5 * ((src.at(yl + h).roll - src.at(yl - h).roll) / (2 * h) * vl +
+    vroll = has_roll && !loads ? 0.5 * ((src.at(yl + h).roll - src.at(yl - h).roll) / (2 * h) * vl +
                               (src.at(yr + h).roll - src.at(yr - h).roll) / (2 * h) * vr)
                      : 0.0;
     vy -= rail->va;  // creepages: velocity relative to the rails
   }
+  if (loads) vroll = loads->roll_rate;
   const double cpsi = std::cos(psi), spsi = std::sin(psi);
   WheelsetForces out;
   out.roll = rail ? roll + rail->c : roll;
@@ -138,8 +153,17 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
       w[side][k].a = std::max(w[side][k].a, 0.0);
       w[side][k].b = std::max(w[side][k].b, 0.0);
       if (kept > 0) w[side][k].normal_force = std::max(w[side][k].normal_force, 0.0);
-      coefficients[side][k] = w[side][k].creep_coefficients(G);
     }
+    // A wheel that carries its load (railhopf/normal_contact.hpp): its normal force shared among its
+    // patches as the table shares it, each patch's semi-axes scaled with its share as N^(1/3).
+    if (loads) {
+      double tabulated = 0.0;
+      for (int k = 0; k < count[side]; ++k) tabulated += w[side][k].normal_force;
+      for (int k = 0; k < count[side]; ++k)
+        contact::scale_patch(w[side][k], count[side] == 1 ? loads->N[side]
+                                         : tabulated > 0.0 ? loads->N[side] * w[side][k].normal_force / tabulated : 0.0);
+    }
+    for (int k = 0; k < count[side]; ++k) coefficients[side][k] = w[side][k].creep_coefficients(G);
   }
   // Creep forces in each patch's contact plane at rotation speed Omega [rad/s] (Gao, Li & True eq. 2
   // creepages: longitudinal, lateral in the contact plane, spin, each at the patch's own radius,
@@ -161,7 +185,8 @@ inline WheelsetForces wheelset_forces(const contact::ContactSource& src, double 
         const creep::Forces lin = creep::kalker_linear(coefficients[side][k], xi_x, xi_y, xi_sp);
         xi[side][k][0] = xi_x, xi[side][k][1] = xi_y, xi[side][k][2] = xi_sp;
         creep::Forces& fk = f[side][k];
-        if (law == creep::Law::she) fk = creep::shen_hedrick_elkins(lin, mu, p.normal_force);
+        if (loads && !(loads->N[side] > 0.0)) fk = creep::Forces{0.0, 0.0, 0.0};  // lifted off
+        else if (law == creep::Law::she) fk = creep::shen_hedrick_elkins(lin, mu, p.normal_force);
         else if (law == creep::Law::linear) fk = lin;
         else fk = creep::forces(law, patch(p, G, mu), xi_x, xi_y, xi_sp, creep::LawOptions{false, {}, {}, V});
         if (mode == Spin::quasi_static) {

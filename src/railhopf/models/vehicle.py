@@ -33,7 +33,7 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 __all__ = ["Description", "VehiclePlugin", "load_description", "description_plugin", "shipped_descriptions",
-           "DOFS", "TRACK"]
+           "static_equilibrium", "StaticEquilibrium", "DOFS", "TRACK"]
 
 #: The six coordinates of a body, in kernel order, and the prefixes of their state names.
 DOFS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -65,6 +65,18 @@ _LINEAR = (("lam", "1", "nonnegative", "equivalent conicity"), ("WA", "N", "nonn
            ("f12", "N m", "nonnegative", "lateral/spin creep coefficient"),
            ("f22", "N m^2", "nonnegative", "spin creep coefficient"),
            ("f33", "N", "nonnegative", "longitudinal creep coefficient"))
+#: Wheelsets with free z and roll: each wheel's normal contact (railhopf/vehicle/wheel_load.hpp).
+_NORMAL = (("E", "Pa", "positive", "Young's modulus of wheel and rail (Hertz's normal contact)", None),
+           ("nu", "1", "nonnegative", "Poisson ratio of wheel and rail", None),
+           ("load_limit", "1", "positive", "largest wheel load admitted by the normal-contact law, in static loads", None),
+           ("static_approach", "m", "nonnegative", "static approach q0 of N = N0 (d / q0)^(3/2) (0: Hertz's from the "
+            "contact table's patch)", 0.0))
+#: The moving track's vertical column under each wheel (``track_model = "moving"``, railhopf/moving_track.hpp).
+_TRACK = (("mr", "kg", "positive", "rail mass per wheel"), ("ms", "kg", "positive", "sleeper mass per wheel"),
+          ("kpad", "N/m", "positive", "vertical pad stiffness per wheel"),
+          ("cpad", "N s/m", "nonnegative", "vertical pad damping per wheel"),
+          ("kbal", "N/m", "positive", "vertical ballast stiffness per wheel"),
+          ("cbal", "N s/m", "nonnegative", "vertical ballast damping per wheel"))
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_-]*$")
 
 
@@ -83,6 +95,8 @@ class Body:
     half_gauge: float = math.nan  #: half distance of the contact points (wheelsets) [m]
     contact: str | None = None  #: the wheelset's own contact source
     role: str = ""  #: "car body" or "frame": which acceleration outputs it gives (docs/vehicles.md)
+    parent: str = ""  #: a link: the body it pivots on (docs/vehicles.md, "Links")
+    pivot: str = ""  #: a link: the point of its parent it pivots about
 
 
 @dataclass(frozen=True)
@@ -116,6 +130,7 @@ class Description:
     gyroscopic: bool = True
     gravity: float = 9.81
     law: str = "contact"  #: wheel-rail forces: "contact" (a contact source per wheelset) or "linear" (a cone)
+    track_model: str = "rigid"  #: "rigid" or "moving" (under the wheelsets with free z and roll)
 
     def body(self, name: str) -> Body:
         return next(b for b in self.bodies if b.name == name)
@@ -124,12 +139,20 @@ class Description:
     def wheelsets(self) -> tuple[Body, ...]:
         return tuple(b for b in self.bodies if b.wheelset)
 
+    @property
+    def loaded(self) -> tuple[Body, ...]:
+        """The wheelsets whose z and roll are free: they carry their load on their wheels' normal contact."""
+        return tuple(b for b in self.wheelsets if "z" in b.free)
+
     def states(self) -> tuple[str, ...]:
         """State names: coordinates (``y_frame``, ``psi_w1``), their rates (``d`` + name), the series
         elements' internal states (``s_<element>``), the spins (``omega_<wheelset>``)."""
         coords = self.coordinates()
         internal = tuple(f"s_{e.name}" for e in self.elements if e.kind == "series")
-        return coords + tuple("d" + c for c in coords) + internal + tuple(f"omega_{w.name}" for w in self.wheelsets)
+        track = tuple(f"{q}_{w.name}{side}" for w in self.loaded for side in "LR" for q in ("zr", "dzr", "zs", "dzs")
+                      ) if self.track_model == "moving" else ()
+        return (coords + tuple("d" + c for c in coords) + internal + tuple(f"omega_{w.name}" for w in self.wheelsets)
+                + track)
 
     def coordinates(self) -> tuple[str, ...]:
         return tuple(f"{_PREFIX[d]}_{b.name}" for b in self.bodies for d in DOFS if d in b.free)
@@ -262,14 +285,44 @@ def _triangle(principal: np.ndarray) -> str | None:
     return None
 
 
-def _body(reader: _Reader, table: Mapping[str, Any], taken: set[str], wheelset: bool) -> Body:
-    kind = "wheelset" if wheelset else "body"
+#: A link's rotation axis and its coordinate.
+_LINK_AXES = {"x": "roll", "y": "pitch", "z": "yaw"}
+
+
+def _link(reader: _Reader, table: Mapping[str, Any], where: tuple[str, ...], bodies: Mapping[str, Body]
+          ) -> tuple[list[str], dict[str, Any]]:
+    """A link's parent (a body, not a wheelset or link), pivot (a point of the parent) and axis: its one
+    coordinate (the rotation about the axis) and the Body fields."""
+    parent = table.get("parent")
+    if not isinstance(parent, str) or parent not in bodies or bodies[parent].wheelset or bodies[parent].parent:
+        names = [b.name for b in bodies.values() if not (b.wheelset or b.parent)]
+        raise reader.fail(where, "parent", f"{parent!r} names no body a link can pivot on (bodies: {', '.join(names)})")
+    pivot = table.get("pivot")
+    points = bodies[parent].points
+    if not isinstance(pivot, str) or pivot not in points:
+        raise reader.fail(where, "pivot", f"{pivot!r} is no point of body '{parent}' (points: {', '.join(points)})")
+    axis = table.get("axis")
+    if axis not in _LINK_AXES:
+        raise reader.fail(where, "axis", f"{axis!r} must be x, y or z (the link rotates about it through its pivot)")
+    if "free" in table:
+        raise reader.fail(where, "free", f"a link has one coordinate, its rotation about its axis ({axis}); no 'free'")
+    return [_LINK_AXES[axis]], {"parent": parent, "pivot": pivot}
+
+
+def _body(reader: _Reader, table: Mapping[str, Any], taken: set[str], wheelset: bool,
+          links_to: Mapping[str, Body] | None = None) -> Body:
+    kind = "wheelset" if wheelset else "link" if links_to is not None else "body"
     name = _name(reader, (kind,), table, taken)
     where = (kind, name)
     reader.parameter(table, where, "mass", f"{name}.mass", "kg", "positive", f"{name}: mass")
     full = _inertia(reader, table, where, name)
     cg = _vector(reader, table, where, "cg")
-    free = table.get("free", [])
+    extra: dict[str, Any] = {}
+    if links_to is not None:
+        free, link = _link(reader, table, where, links_to)
+        extra.update(link)
+    else:
+        free = table.get("free", [])
     if not isinstance(free, list) or any(d not in DOFS for d in free) or len(set(free)) != len(free):
         raise reader.fail(where, "free", f"{free!r} must list distinct coordinates of {', '.join(DOFS)}")
     points: dict[str, tuple[float, float, float]] = {"cg": cg}
@@ -280,9 +333,13 @@ def _body(reader: _Reader, table: Mapping[str, Any], taken: set[str], wheelset: 
         if key in points:
             raise reader.fail(where, key, f"duplicate point name '{key}'")
         points[key] = _vector(reader, raw_points, where, key)
-    extra: dict[str, Any] = {}
+        for axis, value in zip("xyz", points[key]):  # a parameter: --set car.d1l.y=1.65 moves the point
+            par = f"{name}.{key}.{axis}"
+            reader.parameters.append(Parameter(par, "m", f"{name}: point {key}, {axis} coordinate", "any"))
+            reader.values[par] = value
+            reader.sources[par] = str(raw_points[key].get("source", ""))
     role = table.get("role", "")
-    if role not in ("", "car body", "frame") or (role and wheelset):
+    if role not in ("", "car body", "frame") or (role and (wheelset or links_to is not None)):
         raise reader.fail(where, "role", f"{role!r} must be 'car body' or 'frame' (bodies only)")
     extra["role"] = role
     if wheelset:
@@ -295,10 +352,9 @@ def _body(reader: _Reader, table: Mapping[str, Any], taken: set[str], wheelset: 
         if contact is not None and not isinstance(contact, str):
             raise reader.fail(where, "contact", f"must name a contact source, got {contact!r}")
         extra["contact"] = contact
-        for d in ("z", "roll"):
-            if d in free:
-                raise reader.fail(where, "free", f"a wheelset's '{d}' needs a normal contact model (not yet in the "
-                                  "kernel); hold it")
+        if ("z" in free) != ("roll" in free):
+            raise reader.fail(where, "free", f"a wheelset's 'z' and 'roll' are free together (on its wheels' normal "
+                              f"contact) or held together, got {free!r}")
     return Body(name, cg, tuple(d for d in DOFS if d in free), points, full, wheelset, **extra)
 
 
@@ -408,6 +464,7 @@ def _elements(reader: _Reader, doc: Mapping[str, Any], bodies: Mapping[str, Body
             raise reader.fail(where, "b", f"joins body '{a.partition('.')[0]}' to itself")
         used.update({a.partition(".")[0], b.partition(".")[0]})
         out.append(Element(name, kind, a, b, group, _direction(reader, table, where), characteristic, law))
+    used.update(b.parent for b in bodies.values() if b.parent)  # a parent is connected to its links
     for body in bodies.values():
         if not body.wheelset and body.name not in used:
             raise reader.fail(("body", body.name), "name", f"body '{body.name}' is connected to nothing")
@@ -431,6 +488,7 @@ def load_description(path: str | Path) -> Description:
         raise reader.fail((), "contact", f"must name a contact source, got {contact!r}")
     taken: set[str] = set()
     bodies = [_body(reader, t, taken, False) for t in doc.get("body", [])]
+    bodies += [_body(reader, t, taken, False, {b.name: b for b in bodies}) for t in doc.get("link", [])]
     bodies += [_body(reader, t, taken, True) for t in doc.get("wheelset", [])]
     if not any(b.wheelset for b in bodies):
         raise reader.fail((), "wheelset", "a vehicle needs at least one [[wheelset]]")
@@ -449,9 +507,42 @@ def load_description(path: str | Path) -> Description:
     if not isinstance(gyroscopic, bool):
         raise reader.fail(("wheel_rail",), "gyroscopic", f"must be true or false, got {gyroscopic!r}")
     gravity = float(reader.value(doc, (), "gravity", "m/s^2", 9.81))
+    track_model = _wheel_loads(reader, doc, wheel_rail, bodies, law)
     elements = _elements(reader, doc, {b.name: b for b in bodies}, taken)
     return Description(str(path), name, str(doc.get("description", "")), contact, tuple(bodies), elements,
-                       tuple(reader.parameters), dict(reader.values), dict(reader.sources), gyroscopic, gravity, law)
+                       tuple(reader.parameters), dict(reader.values), dict(reader.sources), gyroscopic, gravity, law,
+                       track_model)
+
+
+def _wheel_loads(reader: _Reader, doc: Mapping[str, Any], wheel_rail: Mapping[str, Any], bodies: list[Body],
+                 law: str) -> str:
+    """The normal contact of wheelsets with free z and roll (``[wheel_rail]`` E, nu, load_limit,
+    static_approach) and the track under them (``track_model``, ``[track]``); returns the track model."""
+    loaded = [b for b in bodies if b.wheelset and "z" in b.free]
+    known = {k for k, *_ in _WHEEL_RAIL + _LINEAR + _NORMAL} | {"law", "gyroscopic"}
+    for key in wheel_rail:
+        if key not in known:
+            raise reader.fail(("wheel_rail",), key, f"unknown key (one of {', '.join(sorted(known))})")
+    track_model = doc.get("track_model", "rigid")
+    if track_model not in ("rigid", "moving"):
+        raise reader.fail((), "track_model", f"{track_model!r} must be 'rigid' or 'moving'")
+    if track_model == "rigid" and "track" in doc:
+        raise reader.fail(("track",), "track", "a [track] table needs track_model = 'moving' (at the top of the file)")
+    if not loaded:
+        if track_model == "moving":
+            raise reader.fail((), "track_model", "'moving' needs wheelsets with free z and roll")
+        return track_model
+    if law != "contact":
+        raise reader.fail(("wheelset", loaded[0].name), "free", "free z and roll need contact sources (law = 'contact')")
+    for key, unit, constraint, meaning, default in _NORMAL:
+        reader.parameter(wheel_rail, ("wheel_rail",), key, key, unit, constraint, meaning, default)
+    if track_model == "moving":
+        track = doc.get("track")
+        if not isinstance(track, dict):
+            raise reader.fail((), "track_model", "'moving' needs a [track] table (mr, ms, kpad, cpad, kbal, cbal)")
+        for key, unit, constraint, meaning in _TRACK:
+            reader.parameter(track, ("track",), key, f"track.{key}", unit, constraint, f"moving track: {meaning}")
+    return track_model
 
 
 # --- the model -----------------------------------------------------------------------------------
@@ -476,14 +567,41 @@ def acceleration_outputs(d: Description) -> list[dict]:
     return out
 
 
-def _kernel_bodies(d: Description, values: Mapping[str, float]) -> list[dict]:
+def _point(d: Description, values: Mapping[str, float], body: str, point: str) -> list[float]:
+    """The rest position [m] of ``body.point``: its parameters ``body.point.x`` ... (the centre of gravity: the file's)."""
+    if point == "cg":
+        return list(d.body(body).cg)
+    return [values[f"{body}.{point}.{axis}"] for axis in "xyz"]
+
+
+def bogie_mass(d: Description, values: Mapping[str, float]) -> float:
+    """Mass of the first bogie [kg]: the first body with role "frame", its links and the wheelsets an element
+    joins to them (EN 14363's m_b); NaN without a frame."""
+    frame = next((b.name for b in d.bodies if b.role == "frame"), None)
+    if frame is None:
+        return math.nan
+    bogie = {frame} | {b.name for b in d.bodies if b.parent == frame}
+    for e in d.elements:
+        ends = {e.a.partition(".")[0], e.b.partition(".")[0]}
+        if ends & bogie:
+            bogie |= {n for n in ends if n != TRACK and d.body(n).wheelset}
+    return sum(values[f"{n}.mass"] for n in bogie)
+
+
+def _kernel_bodies(d: Description, values: Mapping[str, float], hold_wheelsets: bool = False) -> list[dict]:
+    """The bodies for the kernel; ``hold_wheelsets``: every wheelset's z and roll held (the static loads)."""
+    index = {b.name: i for i, b in enumerate(d.bodies)}
     out = []
     wheelset = 0
     for b in d.bodies:
         v = {k: values.get(f"{b.name}.{k}", 0.0) for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
         inertia = [v["Ixx"], v["Ixy"], v["Ixz"], v["Ixy"], v["Iyy"], v["Iyz"], v["Ixz"], v["Iyz"], v["Izz"]]
         out.append({"name": b.name, "mass": values[f"{b.name}.mass"], "inertia": inertia, "cg": list(b.cg),
-                    "free": [dof in b.free for dof in DOFS], "wheelset": wheelset if b.wheelset else -1})
+                    "free": [dof in b.free and not (hold_wheelsets and b.wheelset and dof in ("z", "roll"))
+                             for dof in DOFS], "wheelset": wheelset if b.wheelset else -1})
+        if b.parent:  # a link: its rotation about the axis of its one coordinate, through the pivot
+            out[-1].update(parent=index[b.parent], pivot=_point(d, values, b.parent, b.pivot),
+                           axis=DOFS.index(b.free[0]) - 3)
         wheelset += b.wheelset
     return out
 
@@ -499,7 +617,7 @@ def _kernel_elements(d: Description, values: Mapping[str, float]) -> list[dict]:
                 ends.append((-1, [0.0, 0.0, 0.0]))
             else:
                 b = d.body(body)
-                p = b.points[point or "cg"]
+                p = _point(d, values, body, point or "cg")
                 ends.append((index[body], [p[i] - b.cg[i] for i in range(3)]))
         g = {k: values.get(f"{e.group}.{k}", 0.0) for k in ("kx", "ky", "kz", "cx", "cy", "cz", "k", "c")}
         code = _KINDS[e.kind][0]
@@ -529,6 +647,7 @@ class VehiclePlugin(ModelPlugin):
         self.contact_coordinates, self.ramp_coordinate = ys, (ys[0] if ys else None)
         self.outputs = tuple(f"{q}{n}{s}_N" for n in range(1, len(d.wheelsets) + 1) for s in "LR" for q in ("Y", "Q", "Tg"))
         self.outputs += tuple(a["name"] for a in acceleration_outputs(d))
+        self.outputs += tuple(f"d{n}{s}_m" for n, w in enumerate(d.wheelsets, 1) if w in d.loaded for s in "LR")
 
     @property
     def degrees_of_freedom(self) -> int:
@@ -563,11 +682,20 @@ class VehiclePlugin(ModelPlugin):
                 specs.append(spec)
             wheelsets.append({"body": i, "source": next(j for j, s in enumerate(specs) if s is spec or s == spec)})
         sources = [contact_source(s, d.contact) for s in specs]
-        wheel_rail = {k: float(values[k]) for k in ("G", "mu", "creep", "spin")}
+        wheel_rail: dict[str, Any] = {k: float(values[k]) for k in ("G", "mu", "creep", "spin")}
         wheel_rail["gyroscopic"] = d.gyroscopic
+        elements = _kernel_elements(d, values)
         try:
-            return _core.Vehicle(_kernel_bodies(d, values), wheelsets, _kernel_elements(d, values), wheel_rail, sources,
-                                 acceleration_outputs(d))
+            if d.loaded:  # the static wheel loads of the vehicle on its held wheelsets, then on its wheels
+                held = _core.Vehicle(_kernel_bodies(d, values, True), wheelsets, elements, wheel_rail, sources)
+                loads = static_equilibrium(held, d, values).wheel_loads_n
+                for k, (w, b) in enumerate(zip(wheelsets, d.wheelsets)):
+                    if b in d.loaded:
+                        w.update(static_load=list(loads[k]), **{key: values[key] for key, *_ in _NORMAL})
+                if d.track_model == "moving":
+                    wheel_rail["track"] = {key: values[f"track.{key}"] for key, *_ in _TRACK}
+            return _core.Vehicle(_kernel_bodies(d, values), wheelsets, elements, wheel_rail, sources,
+                                 acceleration_outputs(d), bogie_mass(d, values))
         except _core.ModelDomainError as exc:
             raise InputError(f"{d.name}: {exc}") from None
 
@@ -583,9 +711,65 @@ class VehiclePlugin(ModelPlugin):
         wheel_rail = {"G": 1.0, "mu": 1.0, "creep": 0.0, "spin": 0.0, "gyroscopic": False}
         try:
             return _core.Vehicle(_kernel_bodies(d, values), wheelsets, _kernel_elements(d, values), wheel_rail, [],
-                                 acceleration_outputs(d))
+                                 acceleration_outputs(d), bogie_mass(d, values))
         except _core.ModelDomainError as exc:
             raise InputError(f"{d.name}: {exc}") from None
+
+
+@dataclass(frozen=True)
+class StaticEquilibrium:
+    """The vehicle at rest on the ideal track under gravity with its wheelsets held: the elements' linear
+    stiffness ``K`` [N/m, N m/rad] on the suspended bodies' coordinates ``columns`` (6 per body, a link's
+    rotation alone: :func:`suspended_coordinates`), their
+    displacements ``u`` [m, rad] and element forces ``Q`` (6 per body), the weights ``gravity`` [N] (of the
+    bodies some element holds), ``held`` which columns an element holds, and ``wheel_loads_n`` per wheelset
+    (left, right) [N]: what the rails carry of its weight and of the elements' load."""
+
+    K: np.ndarray
+    columns: list[int]
+    u: np.ndarray
+    Q: np.ndarray
+    gravity: np.ndarray
+    held: np.ndarray
+    wheel_loads_n: np.ndarray
+
+
+def suspended_coordinates(b: Body) -> list[int]:
+    """The kernel's coordinates (0-5: x y z roll pitch yaw) of a suspended body in the static equilibrium
+    and the rest modes: all six, a link's rotation alone."""
+    return [DOFS.index(b.free[0])] if b.parent else list(range(6))
+
+
+def static_equilibrium(core: Any, d: Description, values: Mapping[str, float], step: float = 1e-6) -> StaticEquilibrium:
+    """The static equilibrium of :class:`StaticEquilibrium` from the kernel's element forces (their
+    stiffness by central differences of ``step`` [m, rad], refined on the forces themselves)."""
+    n = len(d.bodies)
+    columns = [6 * i + k for i, b in enumerate(d.bodies) if not b.wheelset for k in suspended_coordinates(b)]
+    zero = np.zeros(6 * n)
+    K_all = np.zeros((6 * n, len(columns)))
+    for j, c in enumerate(columns):
+        e = zero.copy()
+        e[c] = step
+        K_all[:, j] = -(core.element_forces(e, zero) - core.element_forces(-e, zero)) / (2 * step)
+    K = K_all[columns]
+    masses = [values[f"{b.name}.mass"] for b in d.bodies]
+    gravity = np.asarray(core.gravity_forces(d.gravity))  # a link's weight on its rotation and its parent
+    # Coordinates no element holds (a zero row of the stiffness) carry no static load: their weight is left out.
+    held = np.abs(K).max(axis=1) > 0 if len(columns) else np.zeros(0, bool)
+    for j in np.flatnonzero(~held):
+        gravity[columns[j]] = 0.0
+    u = np.zeros(6 * n)
+    for _ in range(3):
+        residual = core.element_forces(u, zero)[columns] + gravity[columns]
+        u[columns] += np.linalg.lstsq(K, residual, rcond=1e-12)[0]
+    Q = core.element_forces(u, zero)
+    loads = []
+    for i, b in enumerate(d.bodies):
+        if b.wheelset:  # the rails hold the wheelset's weight and the elements' load; the roll moment splits it
+            Rz = masses[i] * d.gravity - Q[6 * i + 2]
+            Mx = Q[6 * i + 3]
+            loads.append((0.5 * (Rz - Mx / b.half_gauge), 0.5 * (Rz + Mx / b.half_gauge)))
+    return StaticEquilibrium(K, columns, u, Q, gravity, held, np.array(loads))
 
 
 @functools.cache
