@@ -52,13 +52,34 @@ def run() -> None:
     import atexit
     import os
 
+    atexit._run_exitfuncs()  # pools', stores' and loggers' clean-up, as at a normal exit
+    _last_signals()
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
         except (OSError, ValueError):
             pass
-    atexit._run_exitfuncs()  # pools', stores' and loggers' clean-up, as at a normal exit
     os._exit(_exit_status[0])
+
+
+def _handle_caught() -> None:
+    """A Python call: entering it, the interpreter runs the handlers of the signals caught so far."""
+
+
+def _last_signals() -> None:
+    """Block SIGINT and SIGTERM for the exit, and answer those that came in its last moments: one
+    caught but not yet handled (the interpreter runs handlers only between its instructions, and
+    os._exit is one), or one that arrived blocked. Without this, a signal in the exit's last
+    microseconds was lost and the run exited 0 without its line (seen once in 30 moments)."""
+    wanted = {signal.SIGINT, signal.SIGTERM}
+    signal.pthread_sigmask(signal.SIG_BLOCK, wanted)
+    try:
+        _handle_caught()
+        pending = signal.sigpending() & wanted
+        if pending:
+            _outside_command(int(min(pending)), None)
+    except SystemExit as exc:  # before a command started: "stopped before a result"
+        _exit_status[0] = int(exc.code)
 
 
 if __name__ == "__main__":
