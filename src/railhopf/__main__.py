@@ -52,14 +52,20 @@ def run() -> None:
     import atexit
     import os
 
+    _flush()
     atexit._run_exitfuncs()  # pools', stores' and loggers' clean-up, as at a normal exit
     _last_signals()
+    _flush()
+    os._exit(_exit_status[0])
+
+
+def _flush() -> None:
+    """Flush stdout and stderr (os._exit does not)."""
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
         except (OSError, ValueError):
             pass
-    os._exit(_exit_status[0])
 
 
 def _handle_caught() -> None:
