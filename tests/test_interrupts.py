@@ -41,6 +41,9 @@ STUDIES = {
 #: How a signal is sent: (signal, to the whole process group).
 WAYS = [(signal.SIGINT, True), (signal.SIGTERM, False), (signal.SIGTERM, True)]
 EXIT_S = 1.0  # an interrupted run ends within this many seconds of the signal
+#: A signal that reaches a process inside its exit (os._exit called, its memory being released, not
+#: yet reaped) cannot change its status: exit 0 within this time of the signal is a run that had ended.
+EXITING_S = 0.05
 
 
 def _cli(args: list[str], out: Path, log: Path) -> subprocess.Popen:
@@ -117,10 +120,13 @@ def _interrupt_at(name: str, tmp: Path, at: float, sig: int, group: bool, ref: t
         latency = time.monotonic() - sent
         text = log.read_text()
         what = f"{name}: {signal.Signals(sig).name} to the {'group' if group else 'process'} at {at:.2f} s"
-        assert code == 128 + sig, f"{what}: exit {code}\n{text}"
-        assert latency < EXIT_S, f"{what}: ended {latency:.2f} s after the signal\n{text}"
         assert "Traceback" not in text and "Exception" not in text and "WARNING" not in text, f"{what}\n{text}"
-        assert text.strip().splitlines()[-1].startswith("interrupted: "), f"{what}\n{text}"
+        if code == 0 and latency < EXITING_S:  # the process was already exiting (os._exit): it had ended
+            latency = None
+        else:
+            assert code == 128 + sig, f"{what}: exit {code}\n{text}"
+            assert latency < EXIT_S, f"{what}: ended {latency:.2f} s after the signal\n{text}"
+            assert text.strip().splitlines()[-1].startswith("interrupted: "), f"{what}\n{text}"
     else:
         assert proc.returncode == 0, log.read_text()
     deadline = time.monotonic() + 5

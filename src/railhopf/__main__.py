@@ -8,8 +8,8 @@ _start_signal = [0]  # the signal that stopped the start-up (0: none)
 
 
 def _command_ended() -> bool:
-    common = sys.modules.get("railhopf.cli._common")
-    return bool(common and common.COMMAND_STATE["ended"])
+    common = sys.modules.get("railhopf.cli._common")  # partly imported when the signal comes in its import
+    return bool(getattr(common, "COMMAND_STATE", {}).get("ended"))
 
 
 def _outside_command(signum: int, _frame: object) -> None:
