@@ -47,6 +47,23 @@ free = []
 """
 
 
+def _link(parent: str = "frame", pivot: str = "pivot", axis: str = "y") -> str:
+    """The arm: a link pivoting on ``parent`` at PIVOT, its centre of gravity L_CG and its tip L_TIP ahead."""
+    x, y, z = PIVOT
+    return f"""
+[[link]]
+name = "arm1"
+parent = "{parent}"
+pivot = "{pivot}"
+axis = "{axis}"
+mass = {{ value = {M_ARM}, unit = "kg" }}
+inertia = {{ value = [5.0, {I_ARM}, 10.0], unit = "kg m^2" }}
+cg = {{ value = [{x + L_CG}, {y}, {z}], unit = "m" }}
+[link.points]
+tip = {{ value = [{x + L_TIP}, {y}, {z}], unit = "m" }}
+"""
+
+
 def _arm(frame_free: str = "[]", axis: str = "y", parent: str = "frame", pivot: str = "pivot") -> str:
     """A frame (held, or free in ``frame_free``) on a vertical spring to the track, an arm pivoting on it
     about ``axis``, its centre of gravity L_CG and a vertical spring to the track L_TIP ahead of the pivot."""
@@ -61,17 +78,7 @@ free = {frame_free}
 [body.points]
 pivot = {{ value = [{x}, {y}, {z}], unit = "m" }}
 
-[[link]]
-name = "arm1"
-parent = "{parent}"
-pivot = "{pivot}"
-axis = "{axis}"
-mass = {{ value = {M_ARM}, unit = "kg" }}
-inertia = {{ value = [5.0, {I_ARM}, 10.0], unit = "kg m^2" }}
-cg = {{ value = [{x + L_CG}, {y}, {z}], unit = "m" }}
-[link.points]
-tip = {{ value = [{x + L_TIP}, {y}, {z}], unit = "m" }}
-""" + WHEELSET + f"""
+""" + _link(parent, pivot, axis) + WHEELSET + f"""
 [[element]]
 name = "frame_spring"
 kind = "spring-damper"
@@ -185,17 +192,7 @@ tie = {{ value = [{x + L_TIP}, {y}, {z}], unit = "m" }}
 """
     if arm:
         text += f"""
-[[link]]
-name = "arm1"
-parent = "frame"
-pivot = "pivot"
-axis = "y"
-mass = {{ value = {M_ARM}, unit = "kg" }}
-inertia = {{ value = [5.0, {I_ARM}, 10.0], unit = "kg m^2" }}
-cg = {{ value = [{x + L_CG}, {y}, {z}], unit = "m" }}
-[link.points]
-tip = {{ value = [{x + L_TIP}, {y}, {z}], unit = "m" }}
-
+""" + _link() + f"""
 [[element]]
 name = "tie"
 kind = "spring-damper"
